@@ -6,6 +6,7 @@
 #   scripts/test.sh              everything
 #   HAMMER_STAGES="unit" scripts/test.sh     only some stages:
 #                                unit sanitize fuzz bench eval
+#   HAMMER_DATA_DIR=<dir>        the real recordings (default ../shared/data)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$root/scripts/deps.sh"
@@ -20,7 +21,8 @@ jobs="$(nproc)"
 build="$root/build"
 echo "== build (Release, warnings are errors)"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHAMMER_WARNINGS_AS_ERRORS=ON \
-  -DHAMMER_BUILD_TESTS=ON -DHAMMER_BUILD_EXAMPLES=ON -DHAMMER_BUILD_BENCHMARKS=ON -DHAMMER_BUILD_TOOLS=ON >/dev/null
+  -DHAMMER_BUILD_TESTS=ON -DHAMMER_BUILD_EXAMPLES=ON -DHAMMER_BUILD_BENCHMARKS=ON -DHAMMER_BUILD_TOOLS=ON \
+  ${HAMMER_DATA_DIR:+-DHAMMER_DATA_DIR="$HAMMER_DATA_DIR"} >/dev/null
 cmake --build "$build" -j"$jobs"
 
 if has_stage sanitize; then
@@ -36,7 +38,7 @@ if has_stage bench; then
   bash "$root/scripts/bench.sh" --short
 fi
 if has_stage eval; then
-  data="$root/../shared/data"
+  data="${HAMMER_DATA_DIR:-$root/../shared/data}"
   if [ -d "$data" ]; then
     echo "== evaluation on the development recordings"
     "$build/hammer-eval" "$data/msrc12" --json "$build/eval-msrc12.json" --svg "$build/eval-msrc12.svg"

@@ -1,6 +1,9 @@
-// A program built against the installed HAMMER package.
+// A program built against the installed HAMMER package: the Core
+// (hammer::hammer) and the skeleton library (hammer::skeleton).
 #include <hammer/hammer.hpp>
+#include <hammer/skeleton/skeleton.hpp>
 
+#include <cmath>
 #include <iostream>
 
 int main() {
@@ -23,6 +26,12 @@ int main() {
     s->put<double>("x", 1.0);
     core->step(s);
   }
-  std::cout << "hammer " << versionString() << ": confidence " << core->confidence("hold") << "\n";
-  return core->confidence("hold") == 2.0 ? 0 : 1;
+  // Functions compiled into the skeleton library, not inline in its headers.
+  skeleton::Joint elbow{};
+  const bool found = skeleton::jointFromName("left_elbow", elbow) && elbow == skeleton::Joint::LeftElbow;
+  const double rightAngle = skeleton::angleBetween({1, 0, 0}, {0, 1, 0});
+  std::cout << "hammer " << versionString() << ": confidence " << core->confidence("hold") << ", joint "
+            << (found ? skeleton::jointName(elbow) : "?") << ", angle " << rightAngle << "\n";
+  const bool ok = core->confidence("hold") == 2.0 && found && std::abs(rightAngle - std::acos(0.0)) < 1e-12;
+  return ok ? 0 : 1;
 }

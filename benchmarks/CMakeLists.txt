@@ -1,0 +1,22 @@
+# Google Benchmark programs (scripts/bench.sh runs them; docs/performance.md reads them).
+find_package(benchmark REQUIRED)
+# Optional reference peer for the fork-join (Debian: libtbb-dev); never a library dependency.
+find_package(TBB CONFIG QUIET)
+# -O2 whatever the build type; no fused multiply-add and no errno checks, so
+# that the Core's models and the hand-written floors run identical
+# floating-point operations (their results are compared bit for bit).
+set(hammer_bench_options -O2 -ffp-contract=off -fno-math-errno)
+add_executable(bench_core bench_core.cpp alloc_counter.cpp)
+target_link_libraries(bench_core PRIVATE hammer benchmark::benchmark hammer_build_flags)
+if(TBB_FOUND)
+  target_link_libraries(bench_core PRIVATE TBB::tbb)
+  target_compile_definitions(bench_core PRIVATE HAMMER_BENCH_HAVE_TBB)
+endif()
+add_executable(bench_latency bench_latency.cpp)
+target_link_libraries(bench_latency PRIVATE hammer benchmark::benchmark hammer_build_flags)
+add_executable(bench_readers bench_readers.cpp)
+target_link_libraries(bench_readers PRIVATE hammer_skeleton hammer benchmark::benchmark hammer_build_flags)
+target_compile_definitions(bench_readers PRIVATE HAMMER_SHARED_DATA_DIR="${HAMMER_DATA_DIR}")
+foreach(bench IN ITEMS bench_core bench_latency bench_readers)
+  target_compile_options(${bench} PRIVATE ${hammer_bench_options})
+endforeach()

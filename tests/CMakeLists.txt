@@ -1,0 +1,98 @@
+# GoogleTest programs, one per unit, registered with ctest. Labels pick
+# subsets: core, concurrency (TSan runs these), skeleton, macarena, eval,
+# data, reliability, package.
+find_package(GTest REQUIRED)
+
+# hammer_add_test(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>])
+# SOURCES are relative to this folder.
+function(hammer_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main hammer_build_flags)
+  target_compile_definitions(${name} PRIVATE
+    HAMMER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HAMMER_SHARED_DATA_DIR="${HAMMER_DATA_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+  if(T_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
+  endif()
+endfunction()
+
+# ------------------------------------------------------------------ core
+hammer_add_test(test_state SOURCES test_state.cpp LIBS hammer LABELS core)
+hammer_add_test(test_aspect_key SOURCES test_aspect_key.cpp LIBS hammer LABELS core)
+hammer_add_test(test_errors SOURCES test_errors.cpp LIBS hammer LABELS core)
+hammer_add_test(test_models SOURCES test_models.cpp LIBS hammer LABELS core)
+hammer_add_test(test_core SOURCES test_core.cpp LIBS hammer LABELS "core;concurrency")
+hammer_add_test(test_core_hierarchy SOURCES test_core_hierarchy.cpp LIBS hammer LABELS "core;concurrency")
+hammer_add_test(test_core_errors SOURCES test_core_errors.cpp LIBS hammer LABELS "core;concurrency")
+hammer_add_test(test_core_queue SOURCES test_core_queue.cpp LIBS hammer LABELS "core;concurrency")
+hammer_add_test(test_paper_figure3 SOURCES test_paper_figure3.cpp LIBS hammer LABELS core)
+hammer_add_test(test_core_allocations SOURCES test_core_allocations.cpp LIBS hammer LABELS core)
+hammer_add_test(test_fork_join_pool SOURCES test_fork_join_pool.cpp LIBS hammer LABELS "core;concurrency")
+
+# -------------------------------------------------------------- skeleton
+hammer_add_test(test_skeleton SOURCES test_skeleton.cpp LIBS hammer_skeleton LABELS skeleton)
+hammer_add_test(test_readers SOURCES test_readers.cpp LIBS hammer_skeleton LABELS skeleton)
+hammer_add_test(test_writer SOURCES test_writer.cpp LIBS hammer_skeleton LABELS skeleton)
+hammer_add_test(test_angles SOURCES test_angles.cpp LIBS hammer_skeleton LABELS skeleton)
+hammer_add_test(test_features SOURCES test_features.cpp LIBS hammer_skeleton LABELS skeleton)
+
+# ---------------------------------------------- Macarena, Nao, iCub examples
+if(TARGET hammer_macarena)
+  hammer_add_test(test_macarena_confidence SOURCES test_macarena_confidence.cpp
+    LIBS hammer_macarena LABELS macarena)
+  hammer_add_test(test_dance_fsm SOURCES test_dance_fsm.cpp
+    LIBS hammer_macarena LABELS "macarena;concurrency")
+  hammer_add_test(test_nao_kinematics SOURCES test_nao_kinematics.cpp
+    LIBS hammer_macarena_nao LABELS macarena)
+  hammer_add_test(test_macarena_recognition SOURCES test_macarena_recognition.cpp
+    LIBS hammer_macarena_nao LABELS "macarena;concurrency")
+  hammer_add_test(test_human_model SOURCES test_human_model.cpp
+    LIBS hammer_macarena_human LABELS macarena)
+  hammer_add_test(test_recording_generator SOURCES test_recording_generator.cpp
+    LIBS hammer_macarena_human LABELS macarena)
+  target_compile_definitions(test_recording_generator PRIVATE
+    HAMMER_GENERATOR="$<TARGET_FILE:hammer_generate_recording>")
+  add_dependencies(test_recording_generator hammer_generate_recording)
+  hammer_add_test(test_icub SOURCES test_icub.cpp
+    LIBS hammer_macarena_icub LABELS "macarena;concurrency")
+  hammer_add_test(test_icub_macarena SOURCES test_icub_macarena.cpp
+    LIBS hammer_macarena_icub LABELS "macarena;concurrency")
+  add_test(NAME icub_macarena_example COMMAND hammer_icub_macarena --quiet)
+  set_tests_properties(icub_macarena_example PROPERTIES LABELS macarena
+    PASS_REGULAR_EXPRESSION "Macarena performances detected: 3 \\(the recording contains 3\\)")
+endif()
+
+# ------------------------------------------------------------ hammer-eval
+if(TARGET hammer_gestures)
+  hammer_add_test(test_eval_metrics SOURCES test_eval_metrics.cpp LIBS hammer_gestures LABELS eval)
+  hammer_add_test(test_eval_gestures SOURCES test_eval_gestures.cpp LIBS hammer_gestures LABELS eval)
+  hammer_add_test(test_eval_development SOURCES test_eval_development.cpp LIBS hammer_gestures
+    LABELS "eval;data")
+endif()
+
+# ----------------------------------------------------------- reliability
+# Fault injection and overload run the Core on 1, 2 and 4 threads; TSan runs them too.
+hammer_add_test(test_core_faults SOURCES test_core_faults.cpp LIBS hammer LABELS "reliability;concurrency")
+hammer_add_test(test_core_overload SOURCES test_core_overload.cpp LIBS hammer LABELS "reliability;concurrency")
+set_tests_properties(test_core_faults test_core_overload PROPERTIES TIMEOUT 900)
+hammer_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LIBS hammer_skeleton hammer
+  LABELS reliability)
+target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+
+# --------------------------------------------------------------- package
+# A consumer project that finds the installed package and links
+# hammer::hammer and hammer::skeleton.
+set(hammer_stage ${PROJECT_BINARY_DIR}/consumer-stage)
+add_test(NAME package_install
+  COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${hammer_stage} --component hammer)
+add_test(NAME package_consumer
+  COMMAND ${CMAKE_CTEST_COMMAND}
+    --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/find_package ${PROJECT_BINARY_DIR}/consumer-build
+    --build-generator ${CMAKE_GENERATOR}
+    --build-options -DCMAKE_PREFIX_PATH=${hammer_stage} -DCMAKE_BUILD_TYPE=Release
+    --test-command consumer)
+set_tests_properties(package_install PROPERTIES FIXTURES_SETUP hammer_package LABELS package)
+set_tests_properties(package_consumer PROPERTIES FIXTURES_REQUIRED hammer_package LABELS package)
