@@ -6,6 +6,8 @@ add_library(hammer
   errors.cpp
   fork_join_pool.cpp
   models.cpp
+  schedule.cpp
+  step_runner.cpp
   version.cpp)
 add_library(hammer::hammer ALIAS hammer)
 set_target_properties(hammer PROPERTIES

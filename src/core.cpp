@@ -1,99 +1,106 @@
 #include <hammer/core.hpp>
 
-#include <algorithm>
-#include <atomic>
 #include <boost/make_shared.hpp>
 #include <boost/thread/condition_variable.hpp>
 #include <boost/thread/mutex.hpp>
 #include <boost/thread/thread.hpp>
-#include <chrono>
-#include <cmath>
-#include <map>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
-#include "fork_join_pool.hpp"
+#include "schedule.hpp"
+#include "step_runner.hpp"
+
+// The Core is three rooms, each with one owner:
+//   - what is registered (Registry) and the Schedule built from it:
+//     schedule.hpp; changed only while no step is queued or running;
+//   - the step itself (StepRunner::run(schedule, step)): step_runner.hpp;
+//     touched only by the thread that runs the step;
+//   - the queue of steps, the driver thread, the published confidences and
+//     the end of a step (observers, errors): CoreImpl below, under its mutex.
 
 namespace HAMMER {
 namespace detail {
 
 namespace {
 
-const ConfidenceMap kNoDependencies;
+/** A ring buffer of steps, sized once (CoreOptions::queueCapacity). */
+class StepQueue {
+ public:
+  explicit StepQueue(std::size_t capacity) : slots_(capacity) {}
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  bool full() const { return size_ == slots_.size(); }
+  /** Appends a step; the queue must not be full. */
+  void push(const State::KPtr& current, const State::KPtr& target, std::uint64_t index) {
+    StepInput& slot = slots_[(head_ + size_) % slots_.size()];
+    slot.current = current;
+    slot.target = target;
+    slot.index = index;
+    ++size_;
+  }
+  /** Moves the oldest step into @p step; the queue must not be empty. */
+  void pop(StepInput& step) {
+    std::swap(step, slots_[head_]);
+    slots_[head_] = StepInput();
+    head_ = (head_ + 1) % slots_.size();
+    --size_;
+  }
+  /** Drops the oldest step (releasing its States); the queue must not be empty. */
+  void dropOldest() {
+    slots_[head_] = StepInput();
+    head_ = (head_ + 1) % slots_.size();
+    --size_;
+  }
 
-// Overwrites a view the Core owns. Views are created non-const by the Core and
-// handed out as KPtr, so casting the constness away here is well defined; the
-// Core only does it when nobody else holds the view (use_count() == 1).
-State& writable(const State::KPtr& view) { return const_cast<State&>(*view); }
+ private:
+  std::vector<StepInput> slots_;
+  std::size_t head_ = 0;
+  std::size_t size_ = 0;
+};
 
-inline void prefetch(const void* address) {
-#if defined(__GNUC__)
-  __builtin_prefetch(address);
-#else
-  static_cast<void>(address);
-#endif
+/** A confidence set while a step ran, applied when it ends. */
+struct PendingSet {
+  std::size_t pair;  // or every pair when kAllPairs
+  double value;
+};
+
+constexpr std::size_t kAllPairs = static_cast<std::size_t>(-1);
+
+thread_local const void* tlsRunningCore = nullptr;
+
+std::size_t resolveThreads(std::size_t threads) {
+  if (threads != 0) return threads;
+  const unsigned hardware = boost::thread::hardware_concurrency();
+  return hardware == 0 ? 1 : hardware;
+}
+
+const CoreOptions& checked(const CoreOptions& options) {
+  if (options.queueCapacity == 0) throw UsageError("CoreOptions::queueCapacity must be at least 1");
+  return options;
 }
 
 }  // namespace
 
-/** Everything the Core knows about one registered pair. */
-struct PairSlot {
-  std::string name;
-  InverseModel::Ptr inverse;
-  ForwardModel::Ptr forward;
-  ConfidenceFunction confidence;  // overrides the Core-wide function when set
-  std::vector<std::uint32_t> subscriptions;
-  std::vector<std::size_t> dependencies;  // indices of pairs
-  ConfidenceMap dependencyMap;            // handed to the inverse model
-  std::vector<double*> dependencyValues;  // into dependencyMap, same order as dependencies
-  std::size_t index = 0;                  // registration order, into the confidence vectors
-  std::size_t level = 0;
-  int group = -1;
-
-  // Views the Core rebinds every step; replaced when a model keeps one.
-  State::KPtr current = boost::make_shared<State>();
-  State::KPtr target = boost::make_shared<State>();
-  State::KPtr predicted = boost::make_shared<State>();
-  State::KPtr prediction;  // made at the previous step, evaluated at this one
-
-  std::exception_ptr error;  // failure of this step, if any
-};
-
-/** A run of pairs that must execute one after the other (one exclusion group). */
-struct Unit {
-  std::size_t begin;
-  std::size_t end;  // into CoreImpl::order_
-};
-
-struct Level {
-  std::vector<Unit> units;
-  std::size_t pairs = 0;
-  double nanosPerPair = 0.0;  // measured, smoothed
-};
-
-struct QueuedStep {
-  State::KPtr current;
-  State::KPtr target;
-  std::uint64_t index = 0;
-};
-
-struct PendingSet {
-  std::size_t pair;  // or all pairs when kAll
-  double value;
-};
-
-thread_local const void* tlsRunningCore = nullptr;
-
+/**
+ * The queue and the driver: takes steps in order, runs each on one thread
+ * (the driver, or a caller of wait()), publishes its confidences and tells
+ * the observers. Registration goes through it because it knows when the
+ * Core is idle.
+ */
 class CoreImpl {
  public:
   explicit CoreImpl(const CoreOptions& options);
   ~CoreImpl();
+  CoreImpl(const CoreImpl&) = delete;
+  CoreImpl& operator=(const CoreImpl&) = delete;
 
   void registerPair(const InverseModel::Ptr& inverse, const ForwardModel::Ptr& forward,
                     const PairOptions& options);
   void setConfidenceFunction(const ConfidenceFunction& function);
   void setConfidenceFunction(const std::string& pair, const ConfidenceFunction& function);
+  void addStepObserver(const Core::StepObserver& observer);
+  void setErrorHandler(const Core::ErrorHandler& handler);
+
   void update(const State::KPtr& current, const State::KPtr& target, bool wakeDriver);
   void wait();
 
@@ -102,9 +109,6 @@ class CoreImpl {
   void setConfidence(const std::string& pair, double value);
   void resetConfidences();
   void resetConfidence(const std::string& pair);
-
-  void addStepObserver(const Core::StepObserver& observer);
-  void setErrorHandler(const Core::ErrorHandler& handler);
 
   StringVector pairs() const;
   std::size_t pairCount() const;
@@ -115,66 +119,37 @@ class CoreImpl {
   std::uint64_t errorCount() const;
   std::size_t pending() const;
 
-  static constexpr std::size_t kAll = static_cast<std::size_t>(-1);
-
  private:
   bool onRunnerThread() const { return tlsRunningCore == this; }
   void checkNotRunner(const char* call) const;
   void waitIdle(boost::unique_lock<boost::mutex>& lock);
   bool runOneQueued(boost::unique_lock<boost::mutex>& lock);
+  void finishStep(boost::unique_lock<boost::mutex>& lock, StepInput& step,
+                  const std::vector<std::exception_ptr>& errors);
   void driverLoop();
-  void execute(const QueuedStep& step);
-  void runLevel(Level& level);
-  void runUnits(const Unit* units, std::size_t count);
-  void runPair(PairSlot& pair);
   void applySet(std::size_t pair, double value);
   void scheduleSet(std::size_t pair, double value);
-  std::size_t indexOf(const std::string& pair) const;  // with mutex_ held
-  void rebuildSchedule();
-  void refreshConfigured();
-
-  static void levelTask(void* context, std::size_t chunk);
 
   const CoreOptions options_;
   const std::size_t threads_;
 
-  // Registration data: changed only while the Core is idle, under mutex_.
-  std::vector<std::unique_ptr<PairSlot>> pairs_;
-  std::unordered_map<std::string, std::size_t> byName_;
-  std::map<std::string, int> groups_;
-  std::vector<std::size_t> order_;
-  std::vector<Level> levels_;
-  std::size_t levelCount_ = 0;  // levels of the registered pairs (levels_ may lag behind)
-  bool scheduleStale_ = false;  // levels_ and order_ miss pairs registered since the last step
-  ConfidenceFunction confidence_;
+  // Configuration: changed only while the Core is idle, under mutex_.
+  Registry registry_;
+  Schedule schedule_;           // read without the mutex by the thread running a step
+  bool scheduleStale_ = false;  // registry_ changed since schedule_ was built
   std::vector<Core::StepObserver> observers_;
   Core::ErrorHandler errorHandler_;
-  std::string unconfiguredPair_;  // a pair with no confidence function, if any
 
-  // Written only by the runner while it executes a step.
-  std::vector<double> working_;
-  const QueuedStep* step_ = nullptr;
-  struct LevelRun {
-    CoreImpl* core;
-    const Unit* units;
-    std::size_t count;
-    std::size_t chunks;
-  } levelRun_{};
-  // Nanoseconds the chunks of the current pooled level spent running pairs,
-  // summed over the threads: the level's work without the fork-join's
-  // waiting (a sleeping worker's wake-up is not work, and counting it would
-  // make the next small step look big enough to dispatch again).
-  std::atomic<std::uint64_t> levelWork_{0};
-  std::vector<std::exception_ptr> stepErrors_;  // each holds a ModelError (or a subclass)
+  // The step: used by the thread that runs one (running_ makes it unique)
+  // and, for the confidence setters, under mutex_ while no step executes.
+  StepRunner runner_;
 
-  // Shared state, under mutex_.
+  // The queue and the publication, under mutex_.
   mutable boost::mutex mutex_;
   boost::condition_variable work_;   // the driver waits for queued steps
   boost::condition_variable space_;  // producers wait for room in the queue
   boost::condition_variable idle_;   // waiters wait for the queue to drain
-  std::vector<QueuedStep> queue_;    // ring buffer of capacity options_.queueCapacity
-  std::size_t head_ = 0;
-  std::size_t queued_ = 0;
+  StepQueue queue_;
   bool running_ = false;    // a thread is running a step (its pairs or its observers)
   bool executing_ = false;  // ... and its pairs are running: setters must be deferred
   bool stop_ = false;
@@ -186,29 +161,14 @@ class CoreImpl {
   std::vector<PendingSet> pendingSets_;
   std::exception_ptr firstError_;
 
-  ForkJoinPool pool_;
   boost::thread driver_;
 };
-
-namespace {
-std::size_t resolveThreads(std::size_t threads) {
-  if (threads != 0) return threads;
-  const unsigned hardware = boost::thread::hardware_concurrency();
-  return hardware == 0 ? 1 : hardware;
-}
-
-const CoreOptions& checked(const CoreOptions& options) {
-  if (options.queueCapacity == 0) throw UsageError("CoreOptions::queueCapacity must be at least 1");
-  return options;
-}
-}  // namespace
 
 CoreImpl::CoreImpl(const CoreOptions& options)
     : options_(checked(options)),
       threads_(resolveThreads(options.threads)),
-      queue_(options.queueCapacity),
-      pool_(threads_ - 1) {
-  stepErrors_.reserve(4);
+      runner_(threads_ - 1, options.inlineThreshold),
+      queue_(options.queueCapacity) {
   driver_ = boost::thread([this] { driverLoop(); });
 }
 
@@ -228,7 +188,7 @@ void CoreImpl::checkNotRunner(const char* call) const {
 }
 
 void CoreImpl::waitIdle(boost::unique_lock<boost::mutex>& lock) {
-  while (running_ || queued_ != 0) idle_.wait(lock);
+  while (running_ || !queue_.empty()) idle_.wait(lock);
 }
 
 // ------------------------------------------------------------ registration
@@ -236,100 +196,14 @@ void CoreImpl::waitIdle(boost::unique_lock<boost::mutex>& lock) {
 void CoreImpl::registerPair(const InverseModel::Ptr& inverse, const ForwardModel::Ptr& forward,
                             const PairOptions& options) {
   checkNotRunner("registerPair()");
-  if (!inverse) throw RegistrationError("", "the inverse model is null");
-  const std::string& name = inverse->name();
-  if (!forward) throw RegistrationError(name, "the forward model is null");
-
   boost::unique_lock<boost::mutex> lock(mutex_);
   waitIdle(lock);
-  if (byName_.count(name) != 0) throw RegistrationError(name, "a pair of that name is registered");
-
-  std::unique_ptr<PairSlot> slot(new PairSlot);
-  slot->name = name;
-  slot->inverse = inverse;
-  slot->forward = forward;
-  slot->confidence = options.confidence;
-  for (const std::string& aspect : inverse->subscriptions())
-    slot->subscriptions.push_back(AspectKey(aspect).id());
-  for (const std::string& dependency : inverse->dependencies()) {
-    auto it = byName_.find(dependency);
-    if (it == byName_.end())
-      throw RegistrationError(
-          name, "it depends on '" + dependency + "', which is not registered (register dependencies first)");
-    slot->dependencies.push_back(it->second);
-    slot->level = std::max(slot->level, pairs_[it->second]->level + 1);
-  }
-  for (std::size_t dependency : slot->dependencies) {
-    double& value = slot->dependencyMap[pairs_[dependency]->name];
-    value = working_[dependency];
-  }
-  for (std::size_t dependency : slot->dependencies)
-    slot->dependencyValues.push_back(&slot->dependencyMap[pairs_[dependency]->name]);
-  if (!options.exclusionGroup.empty()) {
-    auto it = groups_.emplace(options.exclusionGroup, static_cast<int>(groups_.size())).first;
-    slot->group = it->second;
-  }
-
-  slot->index = pairs_.size();
-  levelCount_ = std::max(levelCount_, slot->level + 1);
-  byName_.emplace(name, pairs_.size());
-  pairs_.push_back(std::move(slot));
-  working_.push_back(options_.initialConfidence);
+  registry_.add(inverse, forward, options);
+  runner_.addConfidence(options_.initialConfidence);
   published_.push_back(options_.initialConfidence);
-  // Rebuilding the schedule costs O(pairs): do it once, before the next step,
+  // Building the schedule costs O(pairs): do it once, before the next step,
   // rather than once per registration (O(pairs^2) for a large registration).
   scheduleStale_ = true;
-  // What refreshConfigured() would find, without its O(pairs) scan: the
-  // first pair in registration order that has no confidence function.
-  if (!confidence_ && !pairs_.back()->confidence && unconfiguredPair_.empty()) unconfiguredPair_ = name;
-}
-
-// Lays the pairs out level by level; within a level, the pairs of one
-// exclusion group form one unit that runs on one thread in registration order.
-void CoreImpl::rebuildSchedule() {
-  std::size_t levelCount = 0;
-  for (const auto& pair : pairs_) levelCount = std::max(levelCount, pair->level + 1);
-  std::vector<Level> levels(levelCount);
-  for (std::size_t l = 0; l < levelCount && l < levels_.size(); ++l)
-    levels[l].nanosPerPair = levels_[l].nanosPerPair;
-  order_.clear();
-  for (std::size_t l = 0; l < levelCount; ++l) {
-    std::vector<std::vector<std::size_t>> units;
-    std::map<int, std::size_t> unitOfGroup;
-    for (std::size_t i = 0; i < pairs_.size(); ++i) {
-      const PairSlot& pair = *pairs_[i];
-      if (pair.level != l) continue;
-      if (pair.group < 0) {
-        units.push_back({i});
-        continue;
-      }
-      auto it = unitOfGroup.find(pair.group);
-      if (it == unitOfGroup.end()) {
-        unitOfGroup.emplace(pair.group, units.size());
-        units.push_back({i});
-      } else {
-        units[it->second].push_back(i);
-      }
-    }
-    for (const auto& members : units) {
-      const std::size_t begin = order_.size();
-      order_.insert(order_.end(), members.begin(), members.end());
-      levels[l].units.push_back(Unit{begin, order_.size()});
-      levels[l].pairs += members.size();
-    }
-  }
-  levels_.swap(levels);
-}
-
-void CoreImpl::refreshConfigured() {
-  unconfiguredPair_.clear();
-  if (confidence_) return;
-  for (const auto& pair : pairs_) {
-    if (!pair->confidence) {
-      unconfiguredPair_ = pair->name;
-      return;
-    }
-  }
 }
 
 void CoreImpl::setConfidenceFunction(const ConfidenceFunction& function) {
@@ -337,8 +211,8 @@ void CoreImpl::setConfidenceFunction(const ConfidenceFunction& function) {
   if (!function) throw UsageError("setConfidenceFunction(): the function is empty");
   boost::unique_lock<boost::mutex> lock(mutex_);
   waitIdle(lock);
-  confidence_ = function;
-  refreshConfigured();
+  registry_.setConfidenceFunction(function);
+  scheduleStale_ = true;
 }
 
 void CoreImpl::setConfidenceFunction(const std::string& pair, const ConfidenceFunction& function) {
@@ -346,8 +220,8 @@ void CoreImpl::setConfidenceFunction(const std::string& pair, const ConfidenceFu
   if (!function) throw UsageError("setConfidenceFunction(): the function is empty");
   boost::unique_lock<boost::mutex> lock(mutex_);
   waitIdle(lock);
-  pairs_[indexOf(pair)]->confidence = function;
-  refreshConfigured();
+  registry_.setConfidenceFunction(registry_.indexOf(pair), function);
+  scheduleStale_ = true;
 }
 
 void CoreImpl::addStepObserver(const Core::StepObserver& observer) {
@@ -371,75 +245,80 @@ void CoreImpl::update(const State::KPtr& current, const State::KPtr& target, boo
   if (!current) throw UsageError("update(): the current State is null");
   checkNotRunner("update()");
   boost::unique_lock<boost::mutex> lock(mutex_);
-  if (!unconfiguredPair_.empty())
-    throw UsageError("update(): pair '" + unconfiguredPair_ +
+  if (!registry_.unconfiguredPair().empty())
+    throw UsageError("update(): pair '" + registry_.unconfiguredPair() +
                      "' has no confidence function (call setConfidenceFunction first)");
-  const std::size_t capacity = queue_.size();
-  if (queued_ == capacity) {
+  if (queue_.full()) {
     if (options_.overflow == OverflowPolicy::Block) {
-      while (queued_ == capacity) space_.wait(lock);
+      while (queue_.full()) space_.wait(lock);
     } else {
       // Drop the oldest step that has not started; the running one is not in the queue.
-      queue_[head_] = QueuedStep();
-      head_ = (head_ + 1) % capacity;
-      --queued_;
+      queue_.dropOldest();
       ++dropped_;
     }
   }
-  // A registration since the last step left the schedule stale. No step can
-  // be queued or running then (registerPair waited for idle, and this is the
-  // first update since), so rebuilding it here, under the mutex, is safe.
+  // A change of configuration since the last step left the schedule stale.
+  // No step can be queued or running then (the change waited for idle, and
+  // this is the first update since), so rebuilding it here is safe.
   if (scheduleStale_) {
-    rebuildSchedule();
+    schedule_ = Schedule(registry_);
     scheduleStale_ = false;
   }
-  QueuedStep& slot = queue_[(head_ + queued_) % capacity];
-  slot.current = current;
-  slot.target = target;
-  slot.index = nextIndex_++;
-  ++queued_;
+  queue_.push(current, target, nextIndex_++);
   if (wakeDriver && !running_) work_.notify_one();
 }
 
 // Pops the oldest queued step and runs it on the calling thread, which
 // becomes the runner. Called with the lock held; returns with it held.
 bool CoreImpl::runOneQueued(boost::unique_lock<boost::mutex>& lock) {
-  if (running_ || queued_ == 0) return false;
-  const std::size_t capacity = queue_.size();
-  QueuedStep step;
-  std::swap(step, queue_[head_]);
-  head_ = (head_ + 1) % capacity;
-  --queued_;
+  if (running_ || queue_.empty()) return false;
+  StepInput step;
+  queue_.pop(step);
   running_ = true;
   executing_ = true;
   space_.notify_all();
   lock.unlock();
 
   tlsRunningCore = this;
-  execute(step);
+  const std::vector<std::exception_ptr>& errors = runner_.run(schedule_, step);
 
   lock.lock();
-  // Publish the step: from here on confidences() reports it.
-  published_ = working_;
+  finishStep(lock, step, errors);
+  tlsRunningCore = nullptr;
+  running_ = false;
+  if (queue_.empty()) {
+    idle_.notify_all();
+  } else {
+    work_.notify_one();
+  }
+  return true;
+}
+
+// The end of a step, with the lock held on entry and on return: publish the
+// confidences, apply what was set while the pairs ran, then tell the error
+// handler and the observers, and release the step's States. They run unlocked but while running_ still
+// holds off the next step, so they are told of the steps in order and see
+// this step's confidences; setters they call apply at once (executing_ is
+// false).
+void CoreImpl::finishStep(boost::unique_lock<boost::mutex>& lock, StepInput& step,
+                          const std::vector<std::exception_ptr>& errors) {
+  published_ = runner_.confidences();
   executing_ = false;
   for (const PendingSet& set : pendingSets_) applySet(set.pair, set.value);
   pendingSets_.clear();
   ++completed_;
-  errors_ += stepErrors_.size();
-  if (!firstError_ && !stepErrors_.empty()) firstError_ = stepErrors_.front();
+  errors_ += errors.size();
+  if (!firstError_ && !errors.empty()) firstError_ = errors.front();
+  // References, not copies (copying a handler may allocate): they change
+  // only while the Core is idle, and running_ holds that off until we are done.
   const std::vector<Core::StepObserver>& observers = observers_;
-  // A reference, not a copy (copying a handler may allocate): it changes only
-  // while the Core is idle, and running_ holds that off until we are done.
   const Core::ErrorHandler& handler = errorHandler_;
   lock.unlock();
 
-  // Observers and the error handler run while running_ still holds off the
-  // next step, so they are told of the steps in order and see this step's
-  // confidences; setters they call apply at once (executing_ is false).
-  StepInfo info{step.index, stepErrors_.size()};
+  const StepInfo info{step.index, errors.size()};
   std::exception_ptr observerError;
-  if (!stepErrors_.empty() && handler) {
-    for (const std::exception_ptr& error : stepErrors_) {
+  if (!errors.empty() && handler) {
+    for (const std::exception_ptr& error : errors) {
       try {
         try {
           std::rethrow_exception(error);
@@ -464,29 +343,21 @@ bool CoreImpl::runOneQueued(boost::unique_lock<boost::mutex>& lock) {
             ModelError("", step.index, ModelError::Stage::Observer, "unknown exception"));
     }
   }
-  stepErrors_.clear();
-  step = QueuedStep();
-  tlsRunningCore = nullptr;
+  // The step's States are released before anyone can see the Core idle.
+  step = StepInput();
 
   lock.lock();
   if (observerError) {
     ++errors_;
     if (!firstError_) firstError_ = observerError;
   }
-  running_ = false;
-  if (queued_ == 0) {
-    idle_.notify_all();
-  } else {
-    work_.notify_one();
-  }
-  return true;
 }
 
 void CoreImpl::driverLoop() {
   boost::unique_lock<boost::mutex> lock(mutex_);
   for (;;) {
-    while (!stop_ && (running_ || queued_ == 0)) work_.wait(lock);
-    if (stop_ && queued_ == 0 && !running_) return;
+    while (!stop_ && (running_ || queue_.empty())) work_.wait(lock);
+    if (stop_ && queue_.empty() && !running_) return;
     runOneQueued(lock);
   }
 }
@@ -495,7 +366,7 @@ void CoreImpl::wait() {
   checkNotRunner("wait()");
   boost::unique_lock<boost::mutex> lock(mutex_);
   // Rather than sleep while the driver wakes up, run queued steps here.
-  while (running_ || queued_ != 0) {
+  while (running_ || !queue_.empty()) {
     if (!runOneQueued(lock)) idle_.wait(lock);
   }
   if (firstError_) {
@@ -505,159 +376,15 @@ void CoreImpl::wait() {
   }
 }
 
-// ------------------------------------------------------------------- step
-
-void CoreImpl::execute(const QueuedStep& step) {
-  step_ = &step;
-  for (Level& level : levels_) runLevel(level);
-  // Errors in registration order, whatever the thread count.
-  for (const auto& pair : pairs_) {
-    if (!pair->error) continue;
-    stepErrors_.push_back(pair->error);
-    pair->error = std::exception_ptr();
-  }
-  step_ = nullptr;
-}
-
-void CoreImpl::levelTask(void* context, std::size_t chunk) {
-  const LevelRun& run = *static_cast<const LevelRun*>(context);
-  const std::size_t begin = chunk * run.count / run.chunks;
-  const std::size_t end = (chunk + 1) * run.count / run.chunks;
-  const auto start = std::chrono::steady_clock::now();
-  run.core->runUnits(run.units + begin, end - begin);
-  const auto nanos =
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start);
-  run.core->levelWork_.fetch_add(static_cast<std::uint64_t>(nanos.count()), std::memory_order_relaxed);
-}
-
-void CoreImpl::runUnits(const Unit* units, std::size_t count) {
-  if (count == 0) return;
-  // The units of a level are contiguous in order_. With thousands of pairs
-  // their slots and views no longer fit in cache: prefetch the slot two pairs
-  // ahead and the objects of the next pair, so that the misses overlap work.
-  const std::size_t begin = units[0].begin;
-  const std::size_t end = units[count - 1].end;
-  for (std::size_t i = begin; i < end; ++i) {
-    if (i + 2 < end) prefetch(pairs_[order_[i + 2]].get());
-    if (i + 1 < end) {
-      const PairSlot& next = *pairs_[order_[i + 1]];
-      prefetch(next.current.get());
-      prefetch(next.predicted.get());
-      prefetch(next.prediction.get());
-      prefetch(next.inverse.get());
-      prefetch(next.forward.get());
-    }
-    runPair(*pairs_[order_[i]]);
-  }
-}
-
-void CoreImpl::runLevel(Level& level) {
-  if (level.units.empty()) return;
-  const double estimate = level.nanosPerPair * static_cast<double>(level.pairs);
-  // Inline when the level is too small to repay the fork-join. When every
-  // worker is blocked (the Core was idle, e.g. between 30 fps frames), a
-  // worker joins only after its measured wake-up delay W; the caller, which
-  // starts at once, would do the level alone in `estimate` ns, so the pool
-  // pays off only for levels of more than W of work.
-  const bool inlineRun = pool_.workers() == 0 || level.units.size() == 1 ||
-                         estimate < static_cast<double>(options_.inlineThreshold.count()) ||
-                         (pool_.asleep() && estimate < pool_.wakeLatency());
-  double work = 0.0;  // ns spent running the level's pairs, summed over the threads
-  if (inlineRun) {
-    const auto start = std::chrono::steady_clock::now();
-    runUnits(level.units.data(), level.units.size());
-    work = static_cast<double>(
-        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start)
-            .count());
-  } else {
-    levelRun_ = LevelRun{this, level.units.data(), level.units.size(),
-                         chunksFor(level.units.size(), pool_.workers() + 1, estimate)};
-    levelWork_.store(0, std::memory_order_relaxed);
-    pool_.run(levelRun_.chunks, &CoreImpl::levelTask, &levelRun_);
-    // pool_.run() returns after every chunk has finished: their additions are visible.
-    work = static_cast<double>(levelWork_.load(std::memory_order_relaxed));
-  }
-  const double perPair = work / static_cast<double>(level.pairs);
-  level.nanosPerPair = level.nanosPerPair == 0.0 ? perPair : 0.8 * level.nanosPerPair + 0.2 * perPair;
-}
-
-void CoreImpl::runPair(PairSlot& pair) {
-  const QueuedStep& step = *step_;
-  ModelError::Stage stage = ModelError::Stage::Input;
-  try {
-    // A view that a model kept from an earlier step must never change under
-    // it: such a view was pinned to its source and is replaced here.
-    if (pair.current.use_count() != 1) pair.current = boost::make_shared<State>();
-    const std::uint32_t missing = writable(pair.current).bindView(*step.current, pair.subscriptions);
-    if (missing != kNoAspect) throw MissingAspectError(aspectName(missing), "the input State");
-
-    // 1. Evaluate the prediction made at the previous step.
-    if (pair.prediction) {
-      stage = ModelError::Stage::Confidence;
-      if (pair.predicted.use_count() != 1) pair.predicted = boost::make_shared<State>();
-      writable(pair.predicted).bindView(*pair.prediction, pair.subscriptions);
-      const ConfidenceFunction& function = pair.confidence ? pair.confidence : confidence_;
-      const double delta = function(pair.name, *pair.current, *pair.predicted);
-      pair.prediction.reset();
-      // A finite delta can still overflow a finite sum to an infinity (and the
-      // next delta turn it into NaN): refuse it like a non-finite delta.
-      const double before = working_[pair.index];
-      const double sum = before + delta;
-      if (!std::isfinite(delta) || (!std::isfinite(sum) && std::isfinite(before)))
-        throw NonFiniteConfidenceError(pair.name, step.index, delta);
-      working_[pair.index] = sum;
-    }
-
-    // 2. Predict the next step. Dependencies ran in an earlier level, so their
-    // confidences in working_ already include this step's evaluation.
-    for (std::size_t d = 0; d < pair.dependencies.size(); ++d)
-      *pair.dependencyValues[d] = working_[pair.dependencies[d]];
-    const State::KPtr* target = &step.target;
-    if (step.target) {
-      if (pair.target.use_count() != 1) pair.target = boost::make_shared<State>();
-      writable(pair.target).bindView(*step.target, pair.subscriptions);
-      target = &pair.target;
-    }
-    stage = ModelError::Stage::Inverse;
-    const Signals::KPtr signals = pair.inverse->compute(
-        pair.current, *target, pair.dependencies.empty() ? kNoDependencies : pair.dependencyMap);
-    stage = ModelError::Stage::Forward;
-    State::KPtr prediction = pair.forward->compute(signals);
-    stage = ModelError::Stage::Prediction;
-    for (std::uint32_t id : pair.subscriptions)
-      if (prediction->position(id) < 0) throw PredictionError(pair.name, step.index, aspectName(id));
-    pair.prediction = std::move(prediction);
-  } catch (const ModelError& error) {
-    pair.prediction.reset();
-    pair.error = std::current_exception();
-  } catch (const std::exception& error) {
-    pair.prediction.reset();
-    pair.error = std::make_exception_ptr(
-        ModelError(pair.name, step.index, stage, error.what(), std::current_exception()));
-  } catch (...) {
-    pair.prediction.reset();
-    pair.error = std::make_exception_ptr(
-        ModelError(pair.name, step.index, stage, "unknown exception", std::current_exception()));
-  }
-  // Views a model kept now share ownership of the State they show.
-  if (pair.current.use_count() != 1) writable(pair.current).pin(step.current);
-  if (step.target && pair.target.use_count() != 1) writable(pair.target).pin(step.target);
-}
-
 // ----------------------------------------------------------- confidences
 
-std::size_t CoreImpl::indexOf(const std::string& pair) const {
-  auto it = byName_.find(pair);
-  if (it == byName_.end()) throw UsageError("no pair named '" + pair + "' is registered");
-  return it->second;
-}
-
+// With mutex_ held and no step executing: the runner's confidences are ours.
 void CoreImpl::applySet(std::size_t pair, double value) {
-  if (pair == kAll) {
-    std::fill(working_.begin(), working_.end(), value);
+  if (pair == kAllPairs) {
+    runner_.setConfidences(value);
     std::fill(published_.begin(), published_.end(), value);
   } else {
-    working_[pair] = value;
+    runner_.setConfidence(pair, value);
     published_[pair] = value;
   }
 }
@@ -674,46 +401,46 @@ void CoreImpl::scheduleSet(std::size_t pair, double value) {
 
 void CoreImpl::setConfidence(const std::string& pair, double value) {
   boost::lock_guard<boost::mutex> lock(mutex_);
-  scheduleSet(indexOf(pair), value);
+  scheduleSet(registry_.indexOf(pair), value);
 }
 
 void CoreImpl::resetConfidences() {
   boost::lock_guard<boost::mutex> lock(mutex_);
-  scheduleSet(kAll, options_.initialConfidence);
+  scheduleSet(kAllPairs, options_.initialConfidence);
 }
 
 void CoreImpl::resetConfidence(const std::string& pair) {
   boost::lock_guard<boost::mutex> lock(mutex_);
-  scheduleSet(indexOf(pair), options_.initialConfidence);
+  scheduleSet(registry_.indexOf(pair), options_.initialConfidence);
 }
 
 ConfidenceMap CoreImpl::confidences() const {
   boost::lock_guard<boost::mutex> lock(mutex_);
   ConfidenceMap result;
-  for (std::size_t i = 0; i < pairs_.size(); ++i) result.emplace(pairs_[i]->name, published_[i]);
+  for (std::size_t i = 0; i < registry_.size(); ++i) result.emplace(registry_.pair(i).name, published_[i]);
   return result;
 }
 
 double CoreImpl::confidence(const std::string& pair) const {
   boost::lock_guard<boost::mutex> lock(mutex_);
-  return published_[indexOf(pair)];
+  return published_[registry_.indexOf(pair)];
 }
 
 StringVector CoreImpl::pairs() const {
   boost::lock_guard<boost::mutex> lock(mutex_);
   StringVector names;
-  for (const auto& pair : pairs_) names.push_back(pair->name);
+  for (std::size_t i = 0; i < registry_.size(); ++i) names.push_back(registry_.pair(i).name);
   return names;
 }
 
 std::size_t CoreImpl::pairCount() const {
   boost::lock_guard<boost::mutex> lock(mutex_);
-  return pairs_.size();
+  return registry_.size();
 }
 
 std::size_t CoreImpl::levels() const {
   boost::lock_guard<boost::mutex> lock(mutex_);
-  return levelCount_;
+  return registry_.levels();
 }
 
 std::uint64_t CoreImpl::completedSteps() const {
@@ -733,7 +460,7 @@ std::uint64_t CoreImpl::errorCount() const {
 
 std::size_t CoreImpl::pending() const {
   boost::lock_guard<boost::mutex> lock(mutex_);
-  return queued_ + (running_ ? 1 : 0);
+  return queue_.size() + (running_ ? 1 : 0);
 }
 
 }  // namespace detail

@@ -1,0 +1,128 @@
+#include "schedule.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <boost/make_shared.hpp>
+
+#include <hammer/aspect_key.hpp>
+#include <hammer/errors.hpp>
+
+namespace HAMMER {
+namespace detail {
+
+// --------------------------------------------------------------- Registry
+
+std::size_t Registry::add(const InverseModel::Ptr& inverse, const ForwardModel::Ptr& forward,
+                          const PairOptions& options) {
+  if (!inverse) throw RegistrationError("", "the inverse model is null");
+  const std::string& name = inverse->name();
+  if (!forward) throw RegistrationError(name, "the forward model is null");
+  if (byName_.count(name) != 0) throw RegistrationError(name, "a pair of that name is registered");
+
+  PairSpec spec;
+  spec.name = name;
+  spec.inverse = inverse;
+  spec.forward = forward;
+  if (options.confidence) spec.confidence = boost::make_shared<const ConfidenceFunction>(options.confidence);
+  for (const std::string& aspect : inverse->subscriptions())
+    spec.subscriptions.push_back(AspectKey(aspect).id());
+  for (const std::string& dependency : inverse->dependencies()) {
+    auto it = byName_.find(dependency);
+    if (it == byName_.end())
+      throw RegistrationError(
+          name, "it depends on '" + dependency + "', which is not registered (register dependencies first)");
+    spec.dependencies.push_back(it->second);
+    spec.level = std::max(spec.level, pairs_[it->second].level + 1);
+  }
+  // Only now that nothing can throw does the registry change.
+  if (!options.exclusionGroup.empty()) {
+    auto it = groups_.emplace(options.exclusionGroup, static_cast<int>(groups_.size())).first;
+    spec.group = it->second;
+  }
+  spec.index = pairs_.size();
+  levels_ = std::max(levels_, spec.level + 1);
+  byName_.emplace(name, spec.index);
+  pairs_.push_back(std::move(spec));
+  // What refreshUnconfigured() would find, without its O(pairs) scan: the
+  // first pair in registration order that has no confidence function.
+  if (!confidence_ && !pairs_.back().confidence && unconfigured_.empty()) unconfigured_ = name;
+  return pairs_.back().index;
+}
+
+void Registry::setConfidenceFunction(const ConfidenceFunction& function) {
+  confidence_ = boost::make_shared<const ConfidenceFunction>(function);
+  refreshUnconfigured();
+}
+
+void Registry::setConfidenceFunction(std::size_t pair, const ConfidenceFunction& function) {
+  pairs_[pair].confidence = boost::make_shared<const ConfidenceFunction>(function);
+  refreshUnconfigured();
+}
+
+std::size_t Registry::indexOf(const std::string& name) const {
+  auto it = byName_.find(name);
+  if (it == byName_.end()) throw UsageError("no pair named '" + name + "' is registered");
+  return it->second;
+}
+
+void Registry::refreshUnconfigured() {
+  unconfigured_.clear();
+  if (confidence_) return;
+  for (const PairSpec& pair : pairs_) {
+    if (!pair.confidence) {
+      unconfigured_ = pair.name;
+      return;
+    }
+  }
+}
+
+// --------------------------------------------------------------- Schedule
+
+namespace {
+std::uint64_t nextScheduleId() {
+  static std::atomic<std::uint64_t> counter{0};
+  return ++counter;
+}
+}  // namespace
+
+Schedule::Schedule(const Registry& registry) : id_(nextScheduleId()) {
+  const std::size_t count = registry.size();
+  levels_.resize(registry.levels());
+  pairs_.reserve(count);
+  positions_.resize(count);
+  for (std::size_t l = 0; l < levels_.size(); ++l) {
+    // Units of this level as lists of registration indices; a group's
+    // members join the unit its first member opened.
+    std::vector<std::vector<std::size_t>> units;
+    std::map<int, std::size_t> unitOfGroup;
+    for (std::size_t i = 0; i < count; ++i) {
+      const PairSpec& pair = registry.pair(i);
+      if (pair.level != l) continue;
+      if (pair.group < 0) {
+        units.push_back({i});
+        continue;
+      }
+      auto it = unitOfGroup.find(pair.group);
+      if (it == unitOfGroup.end()) {
+        unitOfGroup.emplace(pair.group, units.size());
+        units.push_back({i});
+      } else {
+        units[it->second].push_back(i);
+      }
+    }
+    for (const std::vector<std::size_t>& members : units) {
+      const std::size_t begin = pairs_.size();
+      for (std::size_t i : members) {
+        positions_[i] = pairs_.size();
+        pairs_.push_back(registry.pair(i));
+        PairSpec& placed = pairs_.back();
+        if (!placed.confidence) placed.confidence = registry.coreWideConfidence();
+      }
+      levels_[l].units.push_back(Unit{begin, pairs_.size()});
+      levels_[l].pairs += members.size();
+    }
+  }
+}
+
+}  // namespace detail
+}  // namespace HAMMER

@@ -1,0 +1,133 @@
+#pragma once
+
+/** @file
+ * What registration describes (internal to the core library): the pairs,
+ * checked and resolved to indices (Registry), and the order a step runs them
+ * in (Schedule). Describe once, run many times: a Schedule is built from the
+ * Registry before the first step after a change and never changes after.
+ */
+
+#include <boost/shared_ptr.hpp>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <hammer/confidence.hpp>
+#include <hammer/core.hpp>
+#include <hammer/forward_model.hpp>
+#include <hammer/inverse_model.hpp>
+
+namespace HAMMER {
+namespace detail {
+
+typedef boost::shared_ptr<const ConfidenceFunction> SharedConfidenceFunction;
+
+/** What registration fixed about one pair: names resolved, nothing that changes per step. */
+struct PairSpec {
+  std::string name;
+  InverseModel::Ptr inverse;
+  ForwardModel::Ptr forward;
+  /**
+   * In a Registry: the pair's own function (null: the Core-wide one). In a
+   * Schedule: the function the pair uses, never null. Shared rather than
+   * copied, so that a stateful function object stays one object.
+   */
+  SharedConfidenceFunction confidence;
+  std::vector<std::uint32_t> subscriptions;  // aspect ids
+  std::vector<std::size_t> dependencies;     // registration indices of pairs
+  std::size_t index = 0;                     // registration order
+  std::size_t level = 0;                     // 0 without dependencies, else 1 + the deepest dependency's
+  int group = -1;                            // exclusion group, -1 for none
+};
+
+/**
+ * The registered pairs, in registration order, and the checks that keep them
+ * a valid hierarchy: unique names, dependencies on pairs already registered
+ * (so no cycle can form), a confidence function for every pair.
+ *
+ * Thread safety: none; the Core changes it only while no step is queued or
+ * running, under its mutex.
+ */
+class Registry {
+ public:
+  /**
+   * Checks and adds a pair; returns its index.
+   * @throws RegistrationError on a null model, a duplicate name or an unknown dependency
+   */
+  std::size_t add(const InverseModel::Ptr& inverse, const ForwardModel::Ptr& forward,
+                  const PairOptions& options);
+  /** The Core-wide confidence function. */
+  void setConfidenceFunction(const ConfidenceFunction& function);
+  /** The confidence function of one pair. */
+  void setConfidenceFunction(std::size_t pair, const ConfidenceFunction& function);
+
+  /** @throws UsageError if no pair is named @p name */
+  std::size_t indexOf(const std::string& name) const;
+  std::size_t size() const { return pairs_.size(); }
+  const PairSpec& pair(std::size_t index) const { return pairs_[index]; }
+  const SharedConfidenceFunction& coreWideConfidence() const { return confidence_; }
+  /** Levels of the hierarchy (0 without pairs). */
+  std::size_t levels() const { return levels_; }
+  /** The first pair, in registration order, with no confidence function; empty if none. */
+  const std::string& unconfiguredPair() const { return unconfigured_; }
+
+ private:
+  void refreshUnconfigured();
+
+  std::vector<PairSpec> pairs_;
+  std::unordered_map<std::string, std::size_t> byName_;
+  std::map<std::string, int> groups_;
+  SharedConfidenceFunction confidence_;
+  std::size_t levels_ = 0;
+  std::string unconfigured_;
+};
+
+/** A run of pairs that execute one after the other on one thread (one exclusion group). */
+struct Unit {
+  std::size_t begin;
+  std::size_t end;  // positions in the Schedule
+};
+
+/** One level of the hierarchy: one fork-join over its units. */
+struct LevelPlan {
+  std::vector<Unit> units;
+  std::size_t pairs = 0;
+};
+
+/**
+ * The order a step runs the pairs in: level by level; within a level, the
+ * members of an exclusion group side by side as one unit, in registration
+ * order. The pairs are stored in that order, so that a step walks its pairs'
+ * descriptions front to back.
+ *
+ * Immutable: a new registration or confidence function builds a new
+ * Schedule (id() tells them apart).
+ */
+class Schedule {
+ public:
+  /** The schedule of no pairs. */
+  Schedule() = default;
+  /** Lays out the pairs of @p registry. Every pair must have a confidence function. */
+  explicit Schedule(const Registry& registry);
+
+  /** Process-wide unique for every Schedule built (0 for the empty one). */
+  std::uint64_t id() const { return id_; }
+  std::size_t size() const { return pairs_.size(); }
+  /** The pair at @p position (run order). */
+  const PairSpec& at(std::size_t position) const { return pairs_[position]; }
+  /** Position (run order) of the pair registered @p index-th. */
+  std::size_t positionOf(std::size_t index) const { return positions_[index]; }
+  const std::vector<LevelPlan>& levels() const { return levels_; }
+
+ private:
+  std::uint64_t id_ = 0;
+  std::vector<PairSpec> pairs_;         // run order
+  std::vector<std::size_t> positions_;  // registration index -> position in pairs_
+  std::vector<LevelPlan> levels_;
+};
+
+}  // namespace detail
+}  // namespace HAMMER

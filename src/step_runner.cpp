@@ -1,0 +1,230 @@
+#include "step_runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include <hammer/aspect_key.hpp>
+#include <hammer/errors.hpp>
+
+namespace HAMMER {
+namespace detail {
+
+namespace {
+inline void prefetch(const void* address) {
+#if defined(__GNUC__)
+  __builtin_prefetch(address);
+#else
+  static_cast<void>(address);
+#endif
+}
+
+double nanosSince(std::chrono::steady_clock::time_point start) {
+  return static_cast<double>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count());
+}
+}  // namespace
+
+StepRunner::StepRunner(std::size_t workers, std::chrono::nanoseconds inlineThreshold)
+    : inlineThreshold_(inlineThreshold), pool_(workers) {
+  errors_.reserve(4);
+}
+
+void StepRunner::setConfidences(double value) { std::fill(confidences_.begin(), confidences_.end(), value); }
+
+// ------------------------------------------------------------------- step
+
+const std::vector<std::exception_ptr>& StepRunner::run(const Schedule& schedule, const StepInput& step) {
+  if (schedule.id() != adopted_) adopt(schedule);
+  errors_.clear();
+  for (std::size_t level = 0; level < schedule.levels().size(); ++level) runLevel(schedule, level, step);
+  collect(schedule);
+  return errors_;
+}
+
+// One pair's step: bind -> evaluate -> predict. Whatever it throws stays
+// here: the pair keeps its confidence (evaluate() commits only a checked
+// sum) and holds no prediction for the next step.
+void StepRunner::runPair(const PairSpec& pair, PairRun& run, const StepInput& step) {
+  ModelError::Stage stage = ModelError::Stage::Input;
+  try {
+    bind(pair, run, step);
+    if (run.prediction) {
+      stage = ModelError::Stage::Confidence;
+      evaluate(pair, run, step);
+    }
+    predict(pair, run, step, stage);
+  } catch (const ModelError&) {
+    run.prediction.reset();
+    run.error = std::current_exception();
+  } catch (const std::exception& error) {
+    run.prediction.reset();
+    run.error = std::make_exception_ptr(
+        ModelError(pair.name, step.index, stage, error.what(), std::current_exception()));
+  } catch (...) {
+    run.prediction.reset();
+    run.error = std::make_exception_ptr(
+        ModelError(pair.name, step.index, stage, "unknown exception", std::current_exception()));
+  }
+  if (run.error) failures_.fetch_add(1, std::memory_order_relaxed);
+  // Views a model kept now share ownership of the State they show.
+  if (run.current.held()) run.current.edit().pin(step.current);
+  if (step.target && run.target.held()) run.target.edit().pin(step.target);
+}
+
+// The pair's input: the step's State restricted to its subscriptions, as a
+// view (a few integer writes, no copy).
+inline void StepRunner::bind(const PairSpec& pair, PairRun& run, const StepInput& step) {
+  // A view that a model kept from an earlier step must never change under
+  // it: such a view was pinned to its source and is replaced here.
+  run.current.renewIfHeld();
+  const std::uint32_t missing = run.current.edit().bindView(*step.current, pair.subscriptions);
+  if (missing != kNoAspect) throw MissingAspectError(aspectName(missing), "the input State");
+}
+
+// 1. c += f(actual_t, predicted_t) for the prediction made at step t-1.
+inline void StepRunner::evaluate(const PairSpec& pair, PairRun& run, const StepInput& step) {
+  run.predicted.renewIfHeld();
+  run.predicted.edit().bindView(*run.prediction, pair.subscriptions);
+  const double delta = (*pair.confidence)(pair.name, *run.current.get(), *run.predicted.get());
+  run.prediction.reset();
+  // A finite delta can still overflow a finite sum to an infinity (and the
+  // next delta turn it into NaN): refuse it like a non-finite delta.
+  double& confidence = confidences_[pair.index];
+  const double before = confidence;
+  const double sum = before + delta;
+  if (!std::isfinite(delta) || (!std::isfinite(sum) && std::isfinite(before)))
+    throw NonFiniteConfidenceError(pair.name, step.index, delta);
+  confidence = sum;
+}
+
+// 2. Signals = inverse(view_t, target, dependencies); prediction_t+1 = forward(Signals).
+inline void StepRunner::predict(const PairSpec& pair, PairRun& run, const StepInput& step,
+                                ModelError::Stage& stage) {
+  // Dependencies ran in an earlier level, so their confidences already
+  // include this step's evaluation.
+  for (std::size_t d = 0; d < pair.dependencies.size(); ++d)
+    *run.dependencyValues[d] = confidences_[pair.dependencies[d]];
+  const State::KPtr* target = &step.target;
+  if (step.target) {
+    run.target.renewIfHeld();
+    run.target.edit().bindView(*step.target, pair.subscriptions);
+    target = &run.target.shared();
+  }
+  stage = ModelError::Stage::Inverse;
+  const Signals::KPtr signals = pair.inverse->compute(run.current.shared(), *target, run.dependencies);
+  stage = ModelError::Stage::Forward;
+  State::KPtr prediction = pair.forward->compute(signals);
+  stage = ModelError::Stage::Prediction;
+  for (std::uint32_t id : pair.subscriptions)
+    if (prediction->position(id) < 0) throw PredictionError(pair.name, step.index, aspectName(id));
+  run.prediction = std::move(prediction);
+}
+
+// 3. This step's errors, in registration order whatever the thread count.
+void StepRunner::collect(const Schedule& schedule) {
+  if (failures_.load(std::memory_order_relaxed) == 0) return;
+  failures_.store(0, std::memory_order_relaxed);
+  for (std::size_t i = 0; i < schedule.size(); ++i) {
+    PairRun& run = runs_[schedule.positionOf(i)];
+    if (!run.error) continue;
+    errors_.push_back(run.error);
+    run.error = std::exception_ptr();
+  }
+}
+
+// ------------------------------------------------------- levels and chunks
+
+void StepRunner::runLevel(const Schedule& schedule, std::size_t levelIndex, const StepInput& step) {
+  const LevelPlan& level = schedule.levels()[levelIndex];
+  if (level.units.empty()) return;
+  double& cost = levelCost_[levelIndex];
+  const double estimate = cost * static_cast<double>(level.pairs);
+  // Inline when the level is too small to repay the fork-join. When every
+  // worker is blocked (the Core was idle, e.g. between 30 fps frames), a
+  // worker joins only after its measured wake-up delay W; the caller, which
+  // starts at once, would do the level alone in `estimate` ns, so the pool
+  // pays off only for levels of more than W of work.
+  const bool inlineRun = pool_.workers() == 0 || level.units.size() == 1 ||
+                         estimate < static_cast<double>(inlineThreshold_.count()) ||
+                         (pool_.asleep() && estimate < pool_.wakeLatency());
+  double work = 0.0;  // ns spent running the level's pairs, summed over the threads
+  if (inlineRun) {
+    const auto start = std::chrono::steady_clock::now();
+    runUnits(schedule, level.units.data(), level.units.size(), step);
+    work = nanosSince(start);
+  } else {
+    Batch batch{this,
+                &schedule,
+                &step,
+                level.units.data(),
+                level.units.size(),
+                chunksFor(level.units.size(), pool_.workers() + 1, estimate)};
+    levelWork_.store(0, std::memory_order_relaxed);
+    pool_.run(batch.chunks, &StepRunner::runChunk, &batch);
+    // pool_.run() returns after every chunk has finished: their additions are visible.
+    work = static_cast<double>(levelWork_.load(std::memory_order_relaxed));
+  }
+  const double perPair = work / static_cast<double>(level.pairs);
+  cost = cost == 0.0 ? perPair : 0.8 * cost + 0.2 * perPair;
+}
+
+void StepRunner::runChunk(void* context, std::size_t chunk) {
+  const Batch& batch = *static_cast<const Batch*>(context);
+  const std::size_t begin = chunk * batch.count / batch.chunks;
+  const std::size_t end = (chunk + 1) * batch.count / batch.chunks;
+  const auto start = std::chrono::steady_clock::now();
+  batch.runner->runUnits(*batch.schedule, batch.units + begin, end - begin, *batch.step);
+  batch.runner->levelWork_.fetch_add(static_cast<std::uint64_t>(nanosSince(start)),
+                                     std::memory_order_relaxed);
+}
+
+void StepRunner::runUnits(const Schedule& schedule, const Unit* units, std::size_t count,
+                          const StepInput& step) {
+  if (count == 0) return;
+  // The units of a level are contiguous in the schedule, and the runs sit in
+  // the same order. With thousands of pairs the objects they point at no
+  // longer fit in cache: prefetch those of the next pair, so that the misses
+  // overlap work.
+  const std::size_t begin = units[0].begin;
+  const std::size_t end = units[count - 1].end;
+  for (std::size_t i = begin; i < end; ++i) {
+    if (i + 1 < end) {
+      const PairRun& next = runs_[i + 1];
+      const PairSpec& nextPair = schedule.at(i + 1);
+      prefetch(next.current.get());
+      prefetch(next.predicted.get());
+      prefetch(next.prediction.get());
+      prefetch(nextPair.inverse.get());
+      prefetch(nextPair.forward.get());
+    }
+    runPair(schedule.at(i), runs_[i], step);
+  }
+}
+
+// --------------------------------------------------------------- adoption
+
+// Lays the runs out in the order of a new schedule. Pairs are only ever
+// added, so the runs kept are those of indices below the old count; their
+// pending predictions and views move with them.
+void StepRunner::adopt(const Schedule& schedule) {
+  const std::size_t kept = runs_.size();
+  std::vector<PairRun> runs(schedule.size());
+  for (PairRun& run : runs_) runs[schedule.positionOf(run.index)] = std::move(run);
+  for (std::size_t p = 0; p < schedule.size(); ++p) {
+    const PairSpec& pair = schedule.at(p);
+    if (pair.index < kept) continue;
+    PairRun& run = runs[p];
+    run.index = pair.index;
+    for (std::size_t dependency : pair.dependencies)
+      run.dependencies[schedule.at(schedule.positionOf(dependency)).name] = confidences_[dependency];
+    for (std::size_t dependency : pair.dependencies)
+      run.dependencyValues.push_back(&run.dependencies[schedule.at(schedule.positionOf(dependency)).name]);
+  }
+  runs_.swap(runs);
+  levelCost_.resize(schedule.levels().size(), 0.0);
+  adopted_ = schedule.id();
+}
+
+}  // namespace detail
+}  // namespace HAMMER

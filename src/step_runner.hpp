@@ -1,0 +1,144 @@
+#pragma once
+
+/** @file
+ * One time step of the Core (internal to the core library): for every pair
+ * of a Schedule, bind its input views, evaluate last step's prediction,
+ * predict the next step; then collect the errors.
+ */
+
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <vector>
+
+#include <hammer/confidence.hpp>
+#include <hammer/state.hpp>
+
+#include "fork_join_pool.hpp"
+#include "schedule.hpp"
+
+namespace HAMMER {
+namespace detail {
+
+/** The input of one step. */
+struct StepInput {
+  State::KPtr current;
+  State::KPtr target;       // may be null
+  std::uint64_t index = 0;  // see ModelError::step
+};
+
+/**
+ * A State the runner owns and rebinds every step, handed to models as a
+ * KPtr. The runner keeps the non-const pointer it created, so it never has
+ * to cast constness away; it edits the State only while nobody else holds it.
+ */
+class OwnedView {
+ public:
+  OwnedView() { renew(); }
+  /** True if a model kept the view (a KPtr other than ours exists). */
+  bool held() const { return shared_.use_count() != 1; }
+  /** Replaces a view that a model kept by a fresh one, so that what the model holds never changes. */
+  void renewIfHeld() {
+    if (held()) renew();
+  }
+  State& edit() { return *state_; }
+  const State* get() const { return state_; }
+  const State::KPtr& shared() const { return shared_; }
+
+ private:
+  void renew() {
+    State::Ptr fresh = boost::make_shared<State>();
+    state_ = fresh.get();
+    shared_ = std::move(fresh);
+  }
+  State* state_ = nullptr;
+  State::KPtr shared_;
+};
+
+/**
+ * Runs steps. run(schedule, step) is the whole step, top to bottom; the
+ * runner keeps what lives from one step to the next: each pair's views and
+ * pending prediction, the confidences, the measured cost of each level.
+ *
+ * Thread safety: one thread at a time calls run(); the confidence setters
+ * and getters are called only between steps (the Core's mutex and its
+ * running flag guarantee both). Inside run(), the pairs of one level run
+ * concurrently on the pool; each touches only its own PairRun and its own
+ * confidence, and reads the confidences of earlier levels.
+ */
+class StepRunner {
+ public:
+  /** @p workers threads beside the caller's; levels with less estimated work than @p inlineThreshold run
+   * inline. */
+  StepRunner(std::size_t workers, std::chrono::nanoseconds inlineThreshold);
+  StepRunner(const StepRunner&) = delete;
+  StepRunner& operator=(const StepRunner&) = delete;
+
+  /**
+   * Runs one step of @p schedule on @p step. The first step of a new
+   * schedule takes it over (allocates the new pairs' state, keeps the old
+   * pairs' pending predictions). Never throws a model's error: the failing
+   * pair keeps its confidence and loses its prediction.
+   * @return this step's errors (each a ModelError), in registration order;
+   * valid until the next run()
+   */
+  const std::vector<std::exception_ptr>& run(const Schedule& schedule, const StepInput& step);
+
+  /** Confidences in registration order. */
+  const std::vector<double>& confidences() const { return confidences_; }
+  /** A newly registered pair's confidence. */
+  void addConfidence(double value) { confidences_.push_back(value); }
+  void setConfidence(std::size_t pair, double value) { confidences_[pair] = value; }
+  void setConfidences(double value);
+
+ private:
+  /** What a pair carries from one step to the next. */
+  struct PairRun {
+    std::size_t index = 0;                  // registration order
+    OwnedView current;                      // the step's State restricted to the subscriptions
+    OwnedView target;                       // the step's target likewise
+    OwnedView predicted;                    // the pending prediction likewise
+    State::KPtr prediction;                 // made at the previous step, evaluated at this one
+    ConfidenceMap dependencies;             // handed to the inverse model; only the values change
+    std::vector<double*> dependencyValues;  // into dependencies, same order as PairSpec::dependencies
+    std::exception_ptr error;               // this step's failure, if any
+  };
+  /** One level's batch, carried across the pool to runChunk(). */
+  struct Batch {
+    StepRunner* runner;
+    const Schedule* schedule;
+    const StepInput* step;
+    const Unit* units;
+    std::size_t count;
+    std::size_t chunks;
+  };
+
+  void adopt(const Schedule& schedule);
+  void runLevel(const Schedule& schedule, std::size_t level, const StepInput& step);
+  static void runChunk(void* batch, std::size_t chunk);
+  void runUnits(const Schedule& schedule, const Unit* units, std::size_t count, const StepInput& step);
+  void runPair(const PairSpec& pair, PairRun& run, const StepInput& step);
+  void bind(const PairSpec& pair, PairRun& run, const StepInput& step);
+  void evaluate(const PairSpec& pair, PairRun& run, const StepInput& step);
+  void predict(const PairSpec& pair, PairRun& run, const StepInput& step, ModelError::Stage& stage);
+  void collect(const Schedule& schedule);
+
+  const std::chrono::nanoseconds inlineThreshold_;
+  std::uint64_t adopted_ = 0;        // id of the schedule runs_ is laid out for
+  std::vector<PairRun> runs_;        // in the adopted schedule's run order
+  std::vector<double> confidences_;  // registration order
+  std::vector<double> levelCost_;    // measured ns per pair of each level, smoothed
+  // Nanoseconds the chunks of the current pooled level spent running pairs,
+  // summed over the threads: the level's work without the fork-join's
+  // waiting (a sleeping worker's wake-up is not work, and counting it would
+  // make the next small step look big enough to dispatch again).
+  std::atomic<std::uint64_t> levelWork_{0};
+  std::atomic<std::size_t> failures_{0};  // pairs that failed in this step
+  std::vector<std::exception_ptr> errors_;
+  ForkJoinPool pool_;
+};
+
+}  // namespace detail
+}  // namespace HAMMER
