@@ -41,8 +41,8 @@
 //       >>> Macarena #1 detected: frames 30-329 (1.00-10.97 s), intervals 2-21
 //       ...
 //     1446 frames, 96 intervals (last 6 frames not decided)
-//     pose accuracy over 96 labelled intervals: left 95.8 % (92/96), right 96.9 % (93/96), both arms 92.7 % (89/96), pose 96.4 %
-//     Macarena performances detected: 3 (the recording contains 3)
+//     pose accuracy over 96 labelled intervals: left 95.8 % (92/96), right 96.9 % (93/96), both arms 92.7 %
+//     (89/96), pose 96.4 % Macarena performances detected: 3 (the recording contains 3)
 
 #include <exception>
 #include <iostream>
@@ -60,6 +60,10 @@ int main(int argc, char** argv) {
   } catch (const HAMMER::UsageError& e) {
     std::cerr << e.what() << "\n" << usage(argv[0]);
     return 2;
+  }
+  if (options.help) {
+    std::cout << usage(argv[0]);
+    return 0;
   }
   try {
     icub::IcubRobot robot;

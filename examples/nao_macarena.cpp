@@ -54,6 +54,10 @@ int main(int argc, char** argv) {
     std::cerr << e.what() << "\n" << usage(argv[0]);
     return 2;
   }
+  if (options.help) {
+    std::cout << usage(argv[0]);
+    return 0;
+  }
   try {
     nao::NaoRobot nao;
     runMacarena(options, nao, std::cout);

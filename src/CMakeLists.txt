@@ -1,6 +1,7 @@
 # ---------------------------------------------------------------- core library
 add_library(hammer
   aspect_key.cpp
+  child_reset.cpp
   core.cpp
   dictionary.cpp
   errors.cpp

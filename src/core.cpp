@@ -105,6 +105,7 @@ class CoreImpl {
   void wait();
 
   ConfidenceMap confidences() const;
+  void confidences(std::vector<double>& out) const;
   double confidence(const std::string& pair) const;
   void setConfidence(const std::string& pair, double value);
   void resetConfidences();
@@ -421,6 +422,11 @@ ConfidenceMap CoreImpl::confidences() const {
   return result;
 }
 
+void CoreImpl::confidences(std::vector<double>& out) const {
+  boost::lock_guard<boost::mutex> lock(mutex_);
+  out.assign(published_.begin(), published_.end());
+}
+
 double CoreImpl::confidence(const std::string& pair) const {
   boost::lock_guard<boost::mutex> lock(mutex_);
   return published_[registry_.indexOf(pair)];
@@ -504,6 +510,7 @@ void Core::step(const State::KPtr& current, const State::KPtr& target) {
 }
 
 ConfidenceMap Core::confidences() const { return impl_->confidences(); }
+void Core::confidences(std::vector<double>& out) const { impl_->confidences(out); }
 double Core::confidence(const std::string& pair) const { return impl_->confidence(pair); }
 void Core::setConfidence(const std::string& pair, double value) { impl_->setConfidence(pair, value); }
 void Core::resetConfidences() { impl_->resetConfidences(); }

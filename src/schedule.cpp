@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <boost/make_shared.hpp>
+#include <cmath>
 
 #include <hammer/aspect_key.hpp>
 #include <hammer/errors.hpp>
@@ -18,11 +19,15 @@ std::size_t Registry::add(const InverseModel::Ptr& inverse, const ForwardModel::
   const std::string& name = inverse->name();
   if (!forward) throw RegistrationError(name, "the forward model is null");
   if (byName_.count(name) != 0) throw RegistrationError(name, "a pair of that name is registered");
+  if (!std::isfinite(options.decay))
+    throw RegistrationError(name, "PairOptions::decay must be finite, not " + std::to_string(options.decay));
 
   PairSpec spec;
   spec.name = name;
   spec.inverse = inverse;
   spec.forward = forward;
+  spec.decay = options.decay;
+  spec.dependencyConfidences = options.dependencyConfidences;
   if (options.confidence) spec.confidence = boost::make_shared<const ConfidenceFunction>(options.confidence);
   for (const std::string& aspect : inverse->subscriptions())
     spec.subscriptions.push_back(AspectKey(aspect).id());
@@ -117,6 +122,9 @@ Schedule::Schedule(const Registry& registry) : id_(nextScheduleId()) {
         pairs_.push_back(registry.pair(i));
         PairSpec& placed = pairs_.back();
         if (!placed.confidence) placed.confidence = registry.coreWideConfidence();
+        if (placed.dependencyConfidences == DependencyConfidences::PreviousStep &&
+            !placed.dependencies.empty())
+          readsPrevious_ = true;
       }
       levels_[l].units.push_back(Unit{begin, pairs_.size()});
       levels_[l].pairs += members.size();

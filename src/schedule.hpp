@@ -36,6 +36,8 @@ struct PairSpec {
    * copied, so that a stateful function object stays one object.
    */
   SharedConfidenceFunction confidence;
+  double decay = 1.0;  // PairOptions::decay
+  DependencyConfidences dependencyConfidences = DependencyConfidences::ThisStep;
   std::vector<std::uint32_t> subscriptions;  // aspect ids
   std::vector<std::size_t> dependencies;     // registration indices of pairs
   std::size_t index = 0;                     // registration order
@@ -55,7 +57,8 @@ class Registry {
  public:
   /**
    * Checks and adds a pair; returns its index.
-   * @throws RegistrationError on a null model, a duplicate name or an unknown dependency
+   * @throws RegistrationError on a null model, a duplicate name, an unknown
+   * dependency or a decay that is not finite
    */
   std::size_t add(const InverseModel::Ptr& inverse, const ForwardModel::Ptr& forward,
                   const PairOptions& options);
@@ -121,12 +124,15 @@ class Schedule {
   /** Position (run order) of the pair registered @p index-th. */
   std::size_t positionOf(std::size_t index) const { return positions_[index]; }
   const std::vector<LevelPlan>& levels() const { return levels_; }
+  /** True if a pair with dependencies reads their confidences of the previous step. */
+  bool readsPreviousConfidences() const { return readsPrevious_; }
 
  private:
   std::uint64_t id_ = 0;
   std::vector<PairSpec> pairs_;         // run order
   std::vector<std::size_t> positions_;  // registration index -> position in pairs_
   std::vector<LevelPlan> levels_;
+  bool readsPrevious_ = false;
 };
 
 }  // namespace detail

@@ -37,6 +37,7 @@ void StepRunner::setConfidences(double value) { std::fill(confidences_.begin(), 
 const std::vector<std::exception_ptr>& StepRunner::run(const Schedule& schedule, const StepInput& step) {
   if (schedule.id() != adopted_) adopt(schedule);
   errors_.clear();
+  if (schedule.readsPreviousConfidences()) previous_.assign(confidences_.begin(), confidences_.end());
   for (std::size_t level = 0; level < schedule.levels().size(); ++level) runLevel(schedule, level, step);
   collect(schedule);
   return errors_;
@@ -82,7 +83,8 @@ inline void StepRunner::bind(const PairSpec& pair, PairRun& run, const StepInput
   if (missing != kNoAspect) throw MissingAspectError(aspectName(missing), "the input State");
 }
 
-// 1. c += f(actual_t, predicted_t) for the prediction made at step t-1.
+// 1. c = decay * c + f(actual_t, predicted_t) for the prediction made at
+// step t-1 (decay is 1 unless the pair asked otherwise: the paper's c += f).
 inline void StepRunner::evaluate(const PairSpec& pair, PairRun& run, const StepInput& step) {
   run.predicted.renewIfHeld();
   run.predicted.edit().bindView(*run.prediction, pair.subscriptions);
@@ -92,7 +94,7 @@ inline void StepRunner::evaluate(const PairSpec& pair, PairRun& run, const StepI
   // next delta turn it into NaN): refuse it like a non-finite delta.
   double& confidence = confidences_[pair.index];
   const double before = confidence;
-  const double sum = before + delta;
+  const double sum = pair.decay * before + delta;
   if (!std::isfinite(delta) || (!std::isfinite(sum) && std::isfinite(before)))
     throw NonFiniteConfidenceError(pair.name, step.index, delta);
   confidence = sum;
@@ -102,9 +104,11 @@ inline void StepRunner::evaluate(const PairSpec& pair, PairRun& run, const StepI
 inline void StepRunner::predict(const PairSpec& pair, PairRun& run, const StepInput& step,
                                 ModelError::Stage& stage) {
   // Dependencies ran in an earlier level, so their confidences already
-  // include this step's evaluation.
+  // include this step's evaluation; previous_ holds them as the step found them.
+  const std::vector<double>& dependencyValues =
+      pair.dependencyConfidences == DependencyConfidences::ThisStep ? confidences_ : previous_;
   for (std::size_t d = 0; d < pair.dependencies.size(); ++d)
-    *run.dependencyValues[d] = confidences_[pair.dependencies[d]];
+    *run.dependencyValues[d] = dependencyValues[pair.dependencies[d]];
   const State::KPtr* target = &step.target;
   if (step.target) {
     run.target.renewIfHeld();

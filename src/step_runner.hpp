@@ -129,7 +129,10 @@ class StepRunner {
   std::uint64_t adopted_ = 0;        // id of the schedule runs_ is laid out for
   std::vector<PairRun> runs_;        // in the adopted schedule's run order
   std::vector<double> confidences_;  // registration order
-  std::vector<double> levelCost_;    // measured ns per pair of each level, smoothed
+  // The confidences as the step found them, for the pairs that read their
+  // dependencies' values of the previous step (kept only if one does).
+  std::vector<double> previous_;
+  std::vector<double> levelCost_;  // measured ns per pair of each level, smoothed
   // Nanoseconds the chunks of the current pooled level spent running pairs,
   // summed over the threads: the level's work without the fork-join's
   // waiting (a sleeping worker's wake-up is not work, and counting it would

@@ -28,6 +28,7 @@ hammer_add_test(test_core SOURCES test_core.cpp LIBS hammer LABELS "core;concurr
 hammer_add_test(test_core_hierarchy SOURCES test_core_hierarchy.cpp LIBS hammer LABELS "core;concurrency")
 hammer_add_test(test_core_errors SOURCES test_core_errors.cpp LIBS hammer LABELS "core;concurrency")
 hammer_add_test(test_core_queue SOURCES test_core_queue.cpp LIBS hammer LABELS "core;concurrency")
+hammer_add_test(test_core_update_rules SOURCES test_core_update_rules.cpp LIBS hammer LABELS "core;concurrency")
 hammer_add_test(test_paper_figure3 SOURCES test_paper_figure3.cpp LIBS hammer LABELS core)
 hammer_add_test(test_core_allocations SOURCES test_core_allocations.cpp LIBS hammer LABELS core)
 hammer_add_test(test_fork_join_pool SOURCES test_fork_join_pool.cpp LIBS hammer LABELS "core;concurrency")
@@ -60,6 +61,10 @@ if(TARGET hammer_macarena)
     LIBS hammer_macarena_icub LABELS "macarena;concurrency")
   hammer_add_test(test_icub_macarena SOURCES test_icub_macarena.cpp
     LIBS hammer_macarena_icub LABELS "macarena;concurrency")
+  foreach(program IN ITEMS hammer_nao_macarena hammer_icub_macarena)
+    add_test(NAME ${program}_help COMMAND ${program} --help)
+    set_tests_properties(${program}_help PROPERTIES LABELS macarena PASS_REGULAR_EXPRESSION "^usage: .*--help")
+  endforeach()
   add_test(NAME icub_macarena_example COMMAND hammer_icub_macarena --quiet)
   set_tests_properties(icub_macarena_example PROPERTIES LABELS macarena
     PASS_REGULAR_EXPRESSION "Macarena performances detected: 3 \\(the recording contains 3\\)")

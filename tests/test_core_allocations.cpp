@@ -116,8 +116,8 @@ class KeepingInverse : public RecyclingInverse {
 };
 
 double keyedConfidence(const std::string&, const State& actual, const State& predicted) {
-  static const AspectKey keys[] = {AspectKey(kAspects[0]), AspectKey(kAspects[1]),
-                                   AspectKey(kAspects[2]), AspectKey(kAspects[3])};
+  static const AspectKey keys[] = {AspectKey(kAspects[0]), AspectKey(kAspects[1]), AspectKey(kAspects[2]),
+                                   AspectKey(kAspects[3])};
   double sum = 0.0;
   for (const AspectKey& key : keys) {
     const double* a = actual.find<double>(key);
@@ -178,8 +178,8 @@ class CoreAllocations : public ::testing::TestWithParam<Config> {
 
   /** Heap allocations made by @p steps calls of step() after @p warmup ones. */
   static std::uint64_t allocationsOfSteps(Core& core, const std::vector<State::KPtr>& states,
-                                          const std::vector<State::KPtr>& targets,
-                                          std::size_t warmup, std::size_t steps) {
+                                          const std::vector<State::KPtr>& targets, std::size_t warmup,
+                                          std::size_t steps) {
     std::size_t t = 0;
     for (; t < warmup; ++t)
       core.step(states[t % states.size()], targets.empty() ? State::KPtr() : targets[t % targets.size()]);
@@ -237,6 +237,31 @@ TEST_P(CoreAllocations, ExclusionGroupsAndObserversAllocateNothing) {
   EXPECT_EQ(observed, 303u);
 }
 
+// The update rules (decay, dependencies read as of the previous step) and the
+// index snapshot read in an observer keep the step free of allocations.
+TEST_P(CoreAllocations, DecayPreviousStepReadsAndIndexSnapshotAllocateNothing) {
+  Core::Ptr core = makeCore();
+  StringVector names;
+  for (std::size_t p = 0; p < 12; ++p) {
+    const std::string name = "decayed" + std::to_string(p);
+    PairOptions options;
+    options.decay = 0.9;
+    core->registerPair(boost::make_shared<RecyclingInverse>(name, subscriptionsOf(p)),
+                       boost::make_shared<RecyclingForward>(name, subscriptionsOf(p)), options);
+    names.push_back(name);
+  }
+  PairOptions previous;
+  previous.dependencyConfidences = DependencyConfidences::PreviousStep;
+  core->registerPair(boost::make_shared<RecyclingInverse>("top", subscriptionsOf(0), names),
+                     boost::make_shared<RecyclingForward>("top", subscriptionsOf(0)), previous);
+  std::vector<double> snapshot;
+  Core* raw = core.get();
+  core->addStepObserver([&snapshot, raw](const StepInfo&) { raw->confidences(snapshot); });
+  const std::vector<State::KPtr> states = makeStates(16, 0.0);
+  EXPECT_EQ(allocationsOfSteps(*core, states, {}, 3, 300), 0u);
+  EXPECT_EQ(snapshot.size(), 13u);
+}
+
 TEST_P(CoreAllocations, QueuedStepsAllocateNothing) {
   Core::Ptr core = makeCore();
   registerPairs(*core, 32, false);
@@ -281,18 +306,18 @@ TEST_P(CoreAllocations, AllocationsPerStepAreDeterministic) {
   for (std::size_t p = 0; p < 8; ++p) {
     const std::string name = "fresh" + std::to_string(p);
     const StringVector aspects = subscriptionsOf(p);
-    core->registerPair(
-        SimpleInverseModel::make(name, aspects,
-                                 [aspects](const State::KPtr& current, const State::KPtr&) {
-                                   Signals::Ptr s = Signals::make();
-                                   for (const std::string& a : aspects) s->put(a, current->get<double>(a));
-                                   return Signals::KPtr(s);
-                                 }),
-        SimpleForwardModel::make(name, [aspects](const Signals::KPtr& signals) {
-          State::Ptr p = State::make();
-          for (const std::string& a : aspects) p->put(a, signals->get<double>(a));
-          return State::KPtr(p);
-        }));
+    core->registerPair(SimpleInverseModel::make(name, aspects,
+                                                [aspects](const State::KPtr& current, const State::KPtr&) {
+                                                  Signals::Ptr s = Signals::make();
+                                                  for (const std::string& a : aspects)
+                                                    s->put(a, current->get<double>(a));
+                                                  return Signals::KPtr(s);
+                                                }),
+                       SimpleForwardModel::make(name, [aspects](const Signals::KPtr& signals) {
+                         State::Ptr p = State::make();
+                         for (const std::string& a : aspects) p->put(a, signals->get<double>(a));
+                         return State::KPtr(p);
+                       }));
   }
   const std::vector<State::KPtr> states = makeStates(16, 0.0);
   const std::uint64_t first = allocationsOfSteps(*core, states, {}, 3, 100);

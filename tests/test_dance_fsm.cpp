@@ -262,27 +262,33 @@ TEST_P(DanceModelThreads, ReportsEachCompletePerformanceThroughTheHierarchy) {
   std::future<DanceDetection> firstDetection = first.get_future();
 
   // Two performances with a partial one in between; each figure held 2
-  // intervals of 5 frames; the confidences are reset after every decision.
+  // intervals of 5 frames. The model resets the pose pairs after every
+  // decision itself; the test only reads.
   const Figures full = dance(2);
   const Figures partial(full.begin(), full.begin() + 10);
   const Figures script = concat({full, Figures(2, F(R, R)), partial, full});
-  IntervalDecider decider(5);
-  std::vector<Figure> decided;
+  std::size_t frames = 0;
   for (const Figure& f : script) {
     for (int frame = 0; frame < 5; ++frame) {
       core->step(figureState(f));
-      IntervalDecision d;
-      if (decider.add(core->confidences(), d)) {
-        decided.push_back(d.figure);
-        core->resetConfidences();
+      ++frames;
+      const ConfidenceMap confidences = core->confidences();
+      if (frames % 5 == 0) {
+        // The decision step ended with the reset of the ten pose pairs.
+        for (const std::string& name : allPairNames()) EXPECT_EQ(confidences.at(name), 0.0) << name;
+        EXPECT_EQ(model->resets(), frames / 5);
+      } else if (frames > 5) {
+        // Between decisions the pairs of the held figure gain 1 per frame.
+        EXPECT_EQ(confidences.at(pairName(Arm::Left, f.left)), static_cast<double>(frames % 5));
       }
     }
   }
   // Only the very first frame has no prediction to evaluate; every later
   // frame adds 1 to the pairs of its figure, so the decisions follow the
   // script exactly.
-  ASSERT_EQ(decided.size(), script.size());
-  EXPECT_EQ(decided, script);
+  EXPECT_EQ(model->decisionCount(), script.size());
+  EXPECT_EQ(model->decisionsSince(script.size() - 1).size(), 1u);
+  EXPECT_TRUE(model->decisionsSince(script.size()).empty());
 
   const std::vector<IntervalDecision> modelDecisions = model->decisions();
   ASSERT_EQ(modelDecisions.size(), script.size());

@@ -118,6 +118,7 @@ DanceModel::Ptr DanceModel::registerWith(Core& core, const DanceOptions& options
   PairOptions pair;
   pair.confidence = ConfidenceFunction(&noConfidence);
   core.registerPair(model, boost::make_shared<EmptyForwardModel>(), pair);
+  model->reset_ = ChildReset::attach(core, model->dependencies());
   return model;
 }
 
@@ -141,10 +142,27 @@ std::vector<IntervalDecision> DanceModel::decisions() const {
   return decisions_;
 }
 
+std::vector<IntervalDecision> DanceModel::decisionsSince(std::size_t first) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (first >= decisions_.size()) return {};
+  return std::vector<IntervalDecision>(decisions_.begin() + static_cast<std::ptrdiff_t>(first),
+                                       decisions_.end());
+}
+
+std::size_t DanceModel::decisionCount() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return decisions_.size();
+}
+
+std::uint64_t DanceModel::resets() const { return reset_ ? reset_->resets() : 0; }
+
 Signals::KPtr DanceModel::execute(const State::KPtr& /*current*/, const State::KPtr& /*target*/,
                                   const ConfidenceMap& dependencies) {
   IntervalDecision decision;
   if (!decider_.add(dependencies, decision)) return empty_;
+  // Each interval is judged on its own frames: the pose pairs start again
+  // from the initial confidence once this step is complete.
+  if (reset_) reset_->request();
 
   const int before = fsm_.state();
   const bool complete = fsm_.feed(decision.figure);

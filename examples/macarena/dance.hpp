@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include <hammer/child_reset.hpp>
 #include <hammer/confidence.hpp>
 #include <hammer/core.hpp>
 #include <hammer/forward_model.hpp>
@@ -48,9 +49,9 @@ struct IntervalDecision {
 
 /**
  * The paper's decision rule: every @p interval frames take the
- * highest-confidence pair of each arm as the user's pose; the caller then
- * resets every confidence (Core::resetConfidences()), so that each interval
- * is judged on its own frames.
+ * highest-confidence pair of each arm as the user's pose; the confidences
+ * are then reset, so that each interval is judged on its own frames (the
+ * dance model asks its ChildReset for that).
  *
  * Thread safety: none; one decider per thread of use.
  */
@@ -142,8 +143,10 @@ struct DanceOptions {
 /**
  * The high-level inverse model of the dance: it depends on the ten pose
  * pairs (allPairNames()), applies the interval rule to their confidences and
- * runs MacarenaFsm on the decisions. It counts its own steps, so it expects
- * the confidences to be reset after every decision, as runMacarena() does.
+ * runs MacarenaFsm on the decisions. After each decision it resets its
+ * children's confidences itself, through the ChildReset that registerWith()
+ * attaches (the reset follows at the end of the step), so the application
+ * only reads: decisions(), detections().
  *
  * It subscribes to no aspect and returns empty Signals; DanceModel::make
  * gives it a trivial forward model (an empty prediction, so the Macarena
@@ -164,7 +167,11 @@ class DanceModel : public InverseModel {
   /** @throws UsageError if options.interval is 0 */
   explicit DanceModel(const DanceOptions& options = DanceOptions());
 
-  /** Registers a new dance model and its trivial forward model with @p core. */
+  /**
+   * Registers a new dance model and its trivial forward model with @p core,
+   * after the ten pose pairs, and attaches the ChildReset that resets them
+   * after every decision.
+   */
   static Ptr registerWith(Core& core, const DanceOptions& options = DanceOptions());
 
   /** Called (on a Core thread) for every detection. Set it before the first step. */
@@ -175,6 +182,11 @@ class DanceModel : public InverseModel {
   std::size_t detectionCount() const;
   /** Every interval decision the model took, in order. */
   std::vector<IntervalDecision> decisions() const;
+  /** The decisions from the @p first-th on (0-based), in order. */
+  std::vector<IntervalDecision> decisionsSince(std::size_t first) const;
+  std::size_t decisionCount() const;
+  /** Resets of the pose pairs' confidences so far (one per decision). */
+  std::uint64_t resets() const;
 
  protected:
   Signals::KPtr execute(const State::KPtr& current, const State::KPtr& target,
@@ -187,6 +199,7 @@ class DanceModel : public InverseModel {
   std::size_t startInterval_ = 0;
   std::size_t startFrame_ = 0;
   Signals::KPtr empty_;
+  ChildReset::Ptr reset_;  // set by registerWith() before the first step
   Handler handler_;
   mutable std::mutex mutex_;  // guards detections_ and decisions_
   std::vector<DanceDetection> detections_;

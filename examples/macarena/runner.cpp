@@ -123,7 +123,15 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
   DanceOptions danceOptions;
   danceOptions.interval = options.interval;
   danceOptions.fsm = options.fsm;
+  // The runner only reads. The plot wants each frame's confidences as the
+  // step left them, before the dance model's reset: an observer added
+  // before the dance model's runs first and takes them (by index, no map).
+  std::vector<double> stepConfidences;
+  Core* const stepped = core.get();
+  core->addStepObserver(
+      [&stepConfidences, stepped](const StepInfo&) { stepped->confidences(stepConfidences); });
   const DanceModel::Ptr dance = DanceModel::registerWith(*core, danceOptions);
+  const StringVector pairNames = core->pairs();
 
   out << "HAMMER Macarena: " << robot.name() << " on " << options.recording << "\n"
       << "  " << core->pairCount() << " pairs in " << core->levels() << " levels, " << core->threads()
@@ -135,7 +143,6 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
   }
 
   ConfidencePlot plot(robot.name() + " - " + options.recording);
-  IntervalDecider decider(options.interval);
   LabelCounts counts;
   std::vector<double> times;
   skeleton::Skeleton frame;
@@ -166,12 +173,14 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
     }
     core->step(state);
     ++result.frames;
-    const ConfidenceMap confidences = core->confidences();
+    ConfidenceMap confidences;
+    for (std::size_t i = 0; i < pairNames.size(); ++i) confidences.emplace(pairNames[i], stepConfidences[i]);
     plot.addFrame(confidences);
 
-    IntervalDecision decision;
-    if (!decider.add(confidences, decision)) continue;
-    core->resetConfidences();
+    // The dance model decides at most once per step (on an interval's last frame).
+    const std::vector<IntervalDecision> decided = dance->decisionsSince(result.intervals.size());
+    if (decided.empty()) continue;
+    const IntervalDecision& decision = decided.front();
     plot.addDecision(decision);
 
     IntervalResult interval;
@@ -270,6 +279,8 @@ MacarenaOptions parseArguments(int argc, const char* const* argv, const std::str
       options.svgPath = value();
     } else if (arg == "--quiet") {
       options.printTimeline = false;
+    } else if (arg == "--help" || arg == "-h") {
+      options.help = true;
     } else if (!arg.empty() && arg[0] == '-') {
       throw UsageError("unknown option " + arg);
     } else if (!haveRecording) {
@@ -284,7 +295,7 @@ MacarenaOptions parseArguments(int argc, const char* const* argv, const std::str
 
 std::string usage(const std::string& program) {
   return "usage: " + program +
-         " [recording] [--threads N] [--svg out.svg] [--interval N] [--quiet]\n"
+         " [recording] [--threads N] [--svg out.svg] [--interval N] [--quiet] [--help]\n"
          "  recording   skeleton recording (own CSV, MSRC-12 or PRECOG);\n"
          "              default: " +
          defaultRecordingPath() +
@@ -292,7 +303,10 @@ std::string usage(const std::string& program) {
          "  --threads   worker threads of the Core (default 1)\n"
          "  --svg       write the confidence plot to this file\n"
          "  --interval  frames per decision (default 15)\n"
-         "  --quiet     print only the detections and the accuracy\n";
+         "  --quiet     print only the detections and the accuracy\n"
+         "  --help      print this text and exit\n"
+         "exit status: 0 on success, 1 if the recording cannot be read or a model fails, 2 on a bad\n"
+         "command line\n";
 }
 
 std::string defaultRecordingPath() {

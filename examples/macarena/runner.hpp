@@ -56,6 +56,7 @@ struct MacarenaOptions {
   ConfidenceOptions confidence;  ///< thresholds of equation 2
   FsmOptions fsm;                ///< tolerance of the FSM
   bool printTimeline = true;     ///< print one line per interval
+  bool help = false;             ///< --help was given: print usage() and exit 0
 };
 
 /** One interval as the runner saw it. */
@@ -107,10 +108,11 @@ struct MacarenaResult {
 /**
  * Runs the Macarena example: reads @p options.recording frame by frame,
  * turns each frame into the six-angle State (skeleton::armAngleState),
- * steps a Core holding @p robot's ten pose pairs and the dance model,
- * applies the interval rule (then resets the confidences), prints the
- * timeline, the detections and the accuracy to @p out, writes the SVG plot
- * if asked, and returns the measurements.
+ * steps a Core holding @p robot's ten pose pairs and the dance model
+ * (which applies the interval rule and resets the pose pairs after each
+ * decision), reads the confidences and the decisions, prints the timeline,
+ * the detections and the accuracy to @p out, writes the SVG plot if asked,
+ * and returns the measurements.
  *
  * Thread safety: each call builds its own Core and reader; calls with
  * different RobotPairs objects may run concurrently.
@@ -123,7 +125,7 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
 
 /**
  * Parses the command line shared by the examples:
- * `[recording] [--threads N] [--svg out.svg] [--interval N] [--quiet]`.
+ * `[recording] [--threads N] [--svg out.svg] [--interval N] [--quiet] [--help]`.
  * @p defaultRecording is used when no recording is given.
  * @throws UsageError on an unknown option or a bad number
  */

@@ -21,7 +21,8 @@ typedef std::map<std::string, double> ConfidenceMap;
  * Called as f(pair, actual, predicted) where @p actual holds the pair's
  * subscribed aspects as they arrived at step t and @p predicted the same
  * aspects as the pair predicted them at step t-1. The return value is added
- * to the pair's confidence. A NaN or infinite return, or a finite one that
+ * to the pair's confidence (after multiplying it by PairOptions::decay, 1 by
+ * default). A NaN or infinite return, or a finite one that
  * would overflow a finite confidence to an infinity, leaves the confidence
  * unchanged and is reported as a NonFiniteConfidenceError.
  *

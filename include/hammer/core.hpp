@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <hammer/confidence.hpp>
 #include <hammer/errors.hpp>
@@ -51,6 +52,21 @@ struct CoreOptions {
   double initialConfidence = 0.0;
 };
 
+/** Which confidences of its dependencies a dependent pair's inverse model receives. */
+enum class DependencyConfidences {
+  /**
+   * As updated by this step's evaluation (the default): the dependencies
+   * ran in an earlier level of the same step.
+   */
+  ThisStep,
+  /**
+   * As they were at the end of the previous step, before this step's
+   * evaluation: the paper's wording ("at the previous
+   * time-step"). See docs/architecture.md.
+   */
+  PreviousStep
+};
+
 /** Extra settings of one pair. */
 struct PairOptions {
   /**
@@ -61,12 +77,25 @@ struct PairOptions {
   std::string exclusionGroup;
   /** Overrides the Core-wide confidence function for this pair. */
   ConfidenceFunction confidence;
+  /**
+   * The update rule of the pair's confidence: each evaluation sets
+   * c(t+1) = decay * c(t) + dc, where dc is the confidence function's
+   * result. 1.0 (the default) is the paper's rule c(t+1) = c(t) + dc, bit
+   * for bit; a decay in (0, 1) makes the confidence an exponentially
+   * weighted sum of the recent changes, so old evidence fades without the
+   * application writing confidences back. A step in which the pair holds no
+   * prediction (its first, or the one after a failure) leaves the
+   * confidence unchanged. Must be finite.
+   */
+  double decay = 1.0;
+  /** Which confidences of its dependencies the inverse model receives. */
+  DependencyConfidences dependencyConfidences = DependencyConfidences::ThisStep;
 };
 
 /** Told to step observers after each completed step. */
 struct StepInfo {
-  std::uint64_t step;        ///< index of the step (see ModelError::step)
-  std::size_t failedPairs;   ///< pairs that reported an error in this step
+  std::uint64_t step;       ///< index of the step (see ModelError::step)
+  std::size_t failedPairs;  ///< pairs that reported an error in this step
 };
 
 /**
@@ -148,6 +177,12 @@ class Core {
 
   /** Every pair's confidence as of the last completed step. */
   ConfidenceMap confidences() const;
+  /**
+   * The same snapshot by index: @p out[i] is the confidence of pairs()[i]
+   * (registration order). Reuses @p out's storage: with enough capacity it
+   * allocates nothing, and it hashes no name.
+   */
+  void confidences(std::vector<double>& out) const;
   /** @throws UsageError if @p pair is not registered */
   double confidence(const std::string& pair) const;
   /** @throws UsageError if @p pair is not registered */
@@ -157,7 +192,12 @@ class Core {
   /** @throws UsageError if @p pair is not registered */
   void resetConfidence(const std::string& pair);
 
-  /** Calls @p observer on a Core thread after each step completes, in step order. */
+  /**
+   * Calls @p observer on a Core thread after each step completes, in step
+   * order; the observers of one step run one after the other, in the order
+   * they were added, and see the step's confidences together with the
+   * changes that earlier observers made.
+   */
   void addStepObserver(const StepObserver& observer);
   /** Calls @p handler (on a Core thread) with every error, not only the first. */
   void setErrorHandler(const ErrorHandler& handler);

@@ -40,7 +40,8 @@ inline TinyPairSpec tinySpec(std::size_t k, std::size_t aspects = 6) {
 inline double tinyPredict(double current, double goal) { return current + 0.5 * (goal - current); }
 
 /** Registers the pair described by @p spec: inverse = goal - current, forward = current + 0.5 u. */
-inline void registerTinyPair(Core& core, const TinyPairSpec& spec, const PairOptions& options = PairOptions()) {
+inline void registerTinyPair(Core& core, const TinyPairSpec& spec,
+                             const PairOptions& options = PairOptions()) {
   const std::vector<std::string> aspects = spec.aspects;
   const double goal = spec.goal;
   InverseModel::Ptr inverse = SimpleInverseModel::make(
@@ -70,9 +71,12 @@ inline double absoluteErrorConfidence(const std::string&, const State& actual, c
   return -sum;
 }
 
-/** The same computation as a plain loop: confidences after @p steps steps. */
+/**
+ * The same computation as a plain loop: confidences after @p steps steps,
+ * with the update rule c = decay * c + dc (PairOptions::decay).
+ */
 inline std::vector<double> tinyReference(const std::vector<TinyPairSpec>& specs, std::size_t steps,
-                                         std::size_t aspects = 6) {
+                                         std::size_t aspects = 6, double decay = 1.0) {
   std::vector<double> confidence(specs.size(), 0.0);
   std::vector<std::vector<double>> prediction(specs.size());
   for (std::size_t t = 0; t < steps; ++t) {
@@ -85,7 +89,7 @@ inline std::vector<double> tinyReference(const std::vector<TinyPairSpec>& specs,
       if (!prediction[k].empty()) {
         double sum = 0.0;
         for (std::size_t j = 0; j < current.size(); ++j) sum += std::fabs(current[j] - prediction[k][j]);
-        confidence[k] += -sum;
+        confidence[k] = decay * confidence[k] + -sum;
       }
       prediction[k].clear();
       for (double x : current) prediction[k].push_back(tinyPredict(x, specs[k].goal));
