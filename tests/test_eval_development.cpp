@@ -1,7 +1,8 @@
-// hammer-eval on the development recordings (MSRC-12 subjects p05, p11,
-// p28; PRECOG persons 1-4), read from HAMMER_SHARED_DATA_DIR. Skipped when
-// the data is not there. The threshold is the acceptance level of the
-// evaluation (docs/evaluation.md), not a measured figure.
+// hammer-eval on the development recordings (MSRC-12: twelve subjects, see
+// ../shared/data/msrc12/SOURCE.md; PRECOG persons 1-4), read from
+// HAMMER_SHARED_DATA_DIR. Skipped when the data is not there. The threshold
+// is the acceptance level of the evaluation (docs/evaluation.md), not a
+// measured figure.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -26,8 +27,9 @@ TEST(EvalDevelopment, Msrc12MacroF1AtTightToleranceIsAtLeast060) {
   writeText(text, r);
   std::cout << text.str();
   EXPECT_TRUE(r.skipped.empty());
-  ASSERT_EQ(r.msrc12.recordings.size(), 18u);
-  EXPECT_EQ(r.msrc12.tight.items(), 181u);
+  // SOURCE.md: 12 subjects x 6 gestures, 743 action points.
+  ASSERT_EQ(r.msrc12.recordings.size(), 72u);
+  EXPECT_EQ(r.msrc12.tight.items(), 743u);
   EXPECT_EQ(r.msrc12.tight.scoredGestures(), (std::vector<int>{1, 4, 6, 8, 9, 10}));
   EXPECT_GE(r.msrc12.tight.macroF1(), 0.60);
   // A wider tolerance can only match more.
