@@ -8,6 +8,7 @@ add_library(hammer_macarena STATIC
   macarena/confidence.cpp
   macarena/dance.cpp
   macarena/macarena.cpp
+  macarena/robot_arm.cpp
   macarena/runner.cpp
   macarena/svg_plot.cpp)
 target_include_directories(hammer_macarena PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -44,33 +44,13 @@
 //     pose accuracy over 96 labelled intervals: left 95.8 % (92/96), right 96.9 % (93/96), both arms 92.7 %
 //     (89/96), pose 96.4 % Macarena performances detected: 3 (the recording contains 3)
 
-#include <exception>
-#include <iostream>
-
-#include <hammer/errors.hpp>
+#include <memory>
 
 #include "macarena/icub/icub_models.hpp"
 #include "macarena/runner.hpp"
 
 int main(int argc, char** argv) {
   using namespace HAMMER::macarena;
-  MacarenaOptions options;
-  try {
-    options = parseArguments(argc, argv, defaultRecordingPath());
-  } catch (const HAMMER::UsageError& e) {
-    std::cerr << e.what() << "\n" << usage(argv[0]);
-    return 2;
-  }
-  if (options.help) {
-    std::cout << usage(argv[0]);
-    return 0;
-  }
-  try {
-    icub::IcubRobot robot;
-    runMacarena(options, robot, std::cout);
-  } catch (const std::exception& e) {
-    std::cerr << "hammer_icub_macarena: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  return macarenaMain(argc, argv, "hammer_icub_macarena",
+                      [] { return std::unique_ptr<RobotPairs>(new icub::IcubRobot()); });
 }

@@ -37,33 +37,13 @@
 //       both arms 92.7 % (89/96), pose 96.4 %                    (printed on one line)
 //     Macarena performances detected: 3 (the recording contains 3)
 
-#include <exception>
-#include <iostream>
-
-#include <hammer/errors.hpp>
+#include <memory>
 
 #include "macarena/nao/nao_models.hpp"
 #include "macarena/runner.hpp"
 
 int main(int argc, char** argv) {
   using namespace HAMMER::macarena;
-  MacarenaOptions options;
-  try {
-    options = parseArguments(argc, argv, defaultRecordingPath());
-  } catch (const HAMMER::UsageError& e) {
-    std::cerr << e.what() << "\n" << usage(argv[0]);
-    return 2;
-  }
-  if (options.help) {
-    std::cout << usage(argv[0]);
-    return 0;
-  }
-  try {
-    nao::NaoRobot nao;
-    runMacarena(options, nao, std::cout);
-  } catch (const std::exception& e) {
-    std::cerr << "hammer_nao_macarena: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  return macarenaMain(argc, argv, "hammer_nao_macarena",
+                      [] { return std::unique_ptr<RobotPairs>(new nao::NaoRobot()); });
 }

@@ -134,9 +134,8 @@ int main(int argc, char** argv) {
       if (!file) throw HAMMER::Error("error writing " + output);
     }
     const double seconds = rec.frames.empty() ? 0.0 : rec.frames.back().skeleton.time;
-    std::cerr << "wrote " << rec.frames.size() << " frames (" << seconds << " s), "
-              << rec.performances << " Macarena performances, to "
-              << (output.empty() ? std::string("stdout") : output) << "\n";
+    std::cerr << "wrote " << rec.frames.size() << " frames (" << seconds << " s), " << rec.performances
+              << " Macarena performances, to " << (output.empty() ? std::string("stdout") : output) << "\n";
     return 0;
   } catch (const UsageError& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -87,9 +87,7 @@ class Random {
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * kPi * u2);
   }
   /** Normal with standard deviation @p sigma, clamped to 2.5 sigma. */
-  double clampedGaussian(double sigma) {
-    return sigma * std::max(-2.5, std::min(2.5, gaussian()));
-  }
+  double clampedGaussian(double sigma) { return sigma * std::max(-2.5, std::min(2.5, gaussian())); }
 
  private:
   std::mt19937_64 engine_;
@@ -134,16 +132,14 @@ HumanArmAngles armAnglesOf(const ArmGeometry& geometry, Arm arm) {
   return a;
 }
 
-HumanArmAngles humanArmAngles(Pose pose) {
-  return armAnglesOf(poseGeometry(Arm::Left, pose), Arm::Left);
-}
+HumanArmAngles humanArmAngles(Pose pose) { return armAnglesOf(poseGeometry(Arm::Left, pose), Arm::Left); }
 
 HumanArmAngles backHipAngles() {
   // Pose::ToHip's hand placement moved back and out onto the buttock, the
   // elbow further back: relative to the left shoulder of the reference body.
   const BodyDimensions body;
-  const ArmGeometry g = reach(Vector3(-0.06, 0.02, -0.40), Vector3(-0.6, 1, 0),
-                              body.upperArmLength, body.forearmLength);
+  const ArmGeometry g =
+      reach(Vector3(-0.06, 0.02, -0.40), Vector3(-0.6, 1, 0), body.upperArmLength, body.forearmLength);
   return armAnglesOf(g, Arm::Left);
 }
 
@@ -174,8 +170,8 @@ skeleton::Skeleton HumanModel::bodyFrameSkeleton(const BodyPosture& posture) con
     const HumanArmAngles* angles;
   } sides[] = {{Arm::Left, Joint::LeftShoulder, Joint::LeftElbow, Joint::LeftHand, Joint::LeftHip,
                 Joint::LeftKnee, Joint::LeftFoot, 1, &posture.left},
-               {Arm::Right, Joint::RightShoulder, Joint::RightElbow, Joint::RightHand,
-                Joint::RightHip, Joint::RightKnee, Joint::RightFoot, -1, &posture.right}};
+               {Arm::Right, Joint::RightShoulder, Joint::RightElbow, Joint::RightHand, Joint::RightHip,
+                Joint::RightKnee, Joint::RightFoot, -1, &posture.right}};
   for (const auto& side : sides) {
     const ArmGeometry g = armGeometry(*side.angles, side.arm);
     const Vector3 shoulder = upper(Vector3(0, side.side * b.shoulderHalfWidth, 0));
@@ -227,7 +223,7 @@ struct Move {
 // A step of a dance script: which arm moves to which pose, in beats.
 enum class Side { Left, Right, Both };
 struct ScriptStep {
-  double beat;     // onset, in beats from the start of the figure sequence
+  double beat;  // onset, in beats from the start of the figure sequence
   Side side;
   Pose pose;
   bool backHip;  // the second hip touch (further back); only for ToHip
@@ -256,8 +252,7 @@ constexpr double kMacarenaBeats = 14;  // onset of the return to resting
 
 // Poses one after the other, right arm then left arm on consecutive beats,
 // then both arms back to resting.
-std::vector<ScriptStep> alternating(const std::vector<std::pair<Pose, bool>>& poses,
-                                    bool leftFirst = false) {
+std::vector<ScriptStep> alternating(const std::vector<std::pair<Pose, bool>>& poses, bool leftFirst = false) {
   std::vector<ScriptStep> steps;
   double beat = 0;
   for (const auto& p : poses) {
@@ -278,11 +273,11 @@ std::vector<std::vector<ScriptStep>> notMacarenaScripts() {
   const auto hip = std::make_pair(Pose::ToHip, false);
   const auto hipBack = std::make_pair(Pose::ToHip, true);
   return {
-      alternating({ext, crossed, head}),                  // stops before the hips
-      alternating({ext, head, crossed, hip, hipBack}),    // head and shoulder swapped
-      alternating({hip, head, crossed, ext}),             // backwards
-      alternating({ext, crossed, head, hip}, true),       // the left arm leads
-      alternating({ext, crossed, hip, hipBack}),          // skips the head
+      alternating({ext, crossed, head}),                // stops before the hips
+      alternating({ext, head, crossed, hip, hipBack}),  // head and shoulder swapped
+      alternating({hip, head, crossed, ext}),           // backwards
+      alternating({ext, crossed, head, hip}, true),     // the left arm leads
+      alternating({ext, crossed, hip, hipBack}),        // skips the head
   };
 }
 
@@ -305,16 +300,16 @@ void checkOptions(const RecordingOptions& o) {
   if (!nonNegative(o.tempoJitter) || o.tempoJitter > 1) {
     throw UsageError("generator: tempo jitter must be in [0, 1]");
   }
-  if (!nonNegative(o.onsetJitter) || !positive(o.transitionMin) ||
-      !positive(o.transitionMax) || o.transitionMin > o.transitionMax) {
+  if (!nonNegative(o.onsetJitter) || !positive(o.transitionMin) || !positive(o.transitionMax) ||
+      o.transitionMin > o.transitionMax) {
     throw UsageError("generator: jitter must be >= 0 and 0 < transition min <= max");
   }
   // A move must end before the same arm's next move can start.
   if (o.transitionMax + 2 * 2.5 * o.onsetJitter >= o.beat) {
     throw UsageError("generator: transitions plus onset jitter must be shorter than a beat");
   }
-  if (!nonNegative(o.noise) || o.noise > 1 || !nonNegative(o.sway) || o.sway > 1 ||
-      !nonNegative(o.rest) || o.rest > 60) {
+  if (!nonNegative(o.noise) || o.noise > 1 || !nonNegative(o.sway) || o.sway > 1 || !nonNegative(o.rest) ||
+      o.rest > 60) {
     throw UsageError("generator: noise, sway and rest must be small non-negative numbers");
   }
 }
@@ -346,10 +341,9 @@ struct ArmTrack {
 std::string generatorCommandLine(const RecordingOptions& o) {
   std::ostringstream c;
   c << "hammer_generate_recording --kind "
-    << (o.kind == RecordingKind::Macarena ? "macarena" : "not-macarena")
-    << " --performances " << o.performances << " --seed " << o.seed
-    << " --rate " << formatNumber(o.rate) << " --beat " << formatNumber(o.beat)
-    << " --tempo-jitter " << formatNumber(o.tempoJitter) << " --onset-jitter "
+    << (o.kind == RecordingKind::Macarena ? "macarena" : "not-macarena") << " --performances "
+    << o.performances << " --seed " << o.seed << " --rate " << formatNumber(o.rate) << " --beat "
+    << formatNumber(o.beat) << " --tempo-jitter " << formatNumber(o.tempoJitter) << " --onset-jitter "
     << formatNumber(o.onsetJitter) << " --transition " << formatNumber(o.transitionMin) << ":"
     << formatNumber(o.transitionMax) << " --noise " << formatNumber(o.noise) << " --sway "
     << formatNumber(o.sway) << " --rest " << formatNumber(o.rest);
@@ -392,8 +386,7 @@ GeneratedRecording generateFrames(const RecordingOptions& o) {
       m.start = onset;
       m.duration = duration;
       m.label = step.pose;
-      m.target = step.pose == Pose::ToHip && step.backHip ? backHipAngles()
-                                                             : humanArmAngles(step.pose);
+      m.target = step.pose == Pose::ToHip && step.backHip ? backHipAngles() : humanArmAngles(step.pose);
       if (step.side != Side::Right) left.moves.push_back(m);
       if (step.side != Side::Left) right.moves.push_back(m);
       lastEnd = std::max(lastEnd, onset + duration);
@@ -444,7 +437,8 @@ GeneratedRecording generateFrames(const RecordingOptions& o) {
   std::vector<std::string>& c = rec.comments;
   c.push_back("SYNTHETIC recording: a kinematic human model, not a person or a sensor.");
   c.push_back("generated by: " + generatorCommandLine(o));
-  c.push_back("seed: " + std::to_string(o.seed) + "; deterministic: the same command writes "
+  c.push_back("seed: " + std::to_string(o.seed) +
+              "; deterministic: the same command writes "
               "the same bytes");
   c.push_back("macarena_performances: " + std::to_string(rec.performances));
   if (o.kind == RecordingKind::Macarena) {
@@ -453,18 +447,20 @@ GeneratedRecording generateFrames(const RecordingOptions& o) {
                 "the jump and quarter turn replaced by a return to resting), resting before, "
                 "between and after");
   } else {
-    c.push_back("content: the Macarena poses in wrong orders and partial dances, "
-                "never the whole choreography:");
+    c.push_back(
+        "content: the Macarena poses in wrong orders and partial dances, "
+        "never the whole choreography:");
     for (std::size_t i = 0; i < contents.size(); ++i) {
       c.push_back("  fragment " + std::to_string(i + 1) + ": " + contents[i]);
     }
   }
-  c.push_back("tempo: beat " + formatNumber(o.beat) +
-              " s nominal, stretched by U[0, " + formatNumber(o.tempoJitter) +
+  c.push_back("tempo: beat " + formatNumber(o.beat) + " s nominal, stretched by U[0, " +
+              formatNumber(o.tempoJitter) +
               "] per performance (the song is ~103 beats/min = 0.58 s: slowed so that every "
               "figure spans two 15-frame decision intervals)");
-  c.push_back("labels: left_pose,right_pose = the pose each arm holds or, during a "
-              "transition, moves into");
+  c.push_back(
+      "labels: left_pose,right_pose = the pose each arm holds or, during a "
+      "transition, moves into");
   c.push_back("sensor noise: Gaussian, sigma " + formatNumber(o.noise) +
               " m on every coordinate of every joint; " + formatNumber(o.rate) +
               " frames/s; NITE 15 joints; metres, sensor frame (docs/recording_format.md)");

@@ -73,9 +73,9 @@ HumanArmAngles backHipAngles();
 
 /** Leg and head measurements the upper-body BodyDimensions does not hold (metres). */
 struct LegDimensions {
-  double hipToKnee = 0.43;     ///< thigh
-  double kneeToFoot = 0.44;    ///< shank, to the tracked foot point
-  double footForward = 0.05;   ///< the tracked foot point lies this far in front of the ankle
+  double hipToKnee = 0.43;    ///< thigh
+  double kneeToFoot = 0.44;   ///< shank, to the tracked foot point
+  double footForward = 0.05;  ///< the tracked foot point lies this far in front of the ankle
 };
 
 /**

@@ -4,6 +4,8 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
+#include <iostream>
 #include <ostream>
 
 #include <hammer/errors.hpp>
@@ -291,6 +293,29 @@ MacarenaOptions parseArguments(int argc, const char* const* argv, const std::str
     }
   }
   return options;
+}
+
+int macarenaMain(int argc, const char* const* argv, const std::string& program,
+                 const std::function<std::unique_ptr<RobotPairs>()>& makeRobot) {
+  MacarenaOptions options;
+  try {
+    options = parseArguments(argc, argv, defaultRecordingPath());
+  } catch (const UsageError& e) {
+    std::cerr << e.what() << "\n" << usage(argv[0]);
+    return 2;
+  }
+  if (options.help) {
+    std::cout << usage(argv[0]);
+    return 0;
+  }
+  try {
+    const std::unique_ptr<RobotPairs> robot = makeRobot();
+    runMacarena(options, *robot, std::cout);
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
 }
 
 std::string usage(const std::string& program) {

@@ -6,7 +6,9 @@
  */
 
 #include <cstddef>
+#include <functional>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -130,6 +132,16 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
  * @throws UsageError on an unknown option or a bad number
  */
 MacarenaOptions parseArguments(int argc, const char* const* argv, const std::string& defaultRecording);
+
+/**
+ * The main() of the Macarena examples: parses the command line (usage() on
+ * --help), builds the robot with @p makeRobot and runs runMacarena() on it,
+ * printing to std::cout; errors go to std::cerr prefixed with @p program.
+ * @return the exit status: 0 on success (and for --help), 1 if the run
+ * failed, 2 on a bad command line
+ */
+int macarenaMain(int argc, const char* const* argv, const std::string& program,
+                 const std::function<std::unique_ptr<RobotPairs>()>& makeRobot);
 
 /** The usage line of parseArguments(). */
 std::string usage(const std::string& program);

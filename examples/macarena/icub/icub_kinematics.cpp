@@ -5,6 +5,8 @@
 
 #include <hammer/errors.hpp>
 
+#include "macarena/robot_arm.hpp"
+
 namespace HAMMER {
 namespace macarena {
 namespace icub {
@@ -120,8 +122,7 @@ constexpr double kHipOffsetZ = -0.1199;
 }  // namespace
 
 const char* armJointName(std::size_t joint) {
-  static const char* const names[kArmJoints] = {"shoulder_pitch", "shoulder_roll",
-                                                "shoulder_yaw", "elbow"};
+  static const char* const names[kArmJoints] = {"shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow"};
   if (joint >= kArmJoints) throw UsageError("iCub arm joint index out of range");
   return names[joint];
 }
@@ -172,14 +173,7 @@ skeleton::Skeleton robotSkeleton(const JointVector& left, const JointVector& rig
   const ArmPoints r = forwardKinematics(Arm::Right, right);
   skeleton::Skeleton s;
   s.set(Joint::ShoulderCenter, (l.shoulder + r.shoulder) * 0.5);
-  s.set(Joint::LeftShoulder, l.shoulder);
-  s.set(Joint::LeftElbow, l.elbow);
-  s.set(Joint::LeftWrist, l.wrist);
-  s.set(Joint::LeftHand, l.hand);
-  s.set(Joint::RightShoulder, r.shoulder);
-  s.set(Joint::RightElbow, r.elbow);
-  s.set(Joint::RightWrist, r.wrist);
-  s.set(Joint::RightHand, r.hand);
+  setArms(s, l, r);
   s.set(Joint::HipCenter, toBody(Vector3(0, 0, kHipOffsetZ)));
   s.set(Joint::LeftHip, toBody(Vector3(0, -kHipOffsetY, kHipOffsetZ)));
   s.set(Joint::RightHip, toBody(Vector3(0, kHipOffsetY, kHipOffsetZ)));
@@ -198,19 +192,11 @@ JointVector hangingArm() { return {{0.0, 10 * kDeg, 0.0, 15 * kDeg}}; }
 }  // namespace
 
 JointVector fitArmAngles(Arm arm, const std::array<double, 3>& target) {
-  const double thresholds[3] = {0.6, 0.6, kPi / 2};
+  const std::array<double, 3> thresholds = armThresholds(arm);
   const JointLimits limits = JointLimits::icub();
   const JointVector other = hangingArm();
   const auto cost = [&](const JointVector& q) {
-    const skeleton::ArmAngles all =
-        arm == Arm::Left ? robotArmAngles(q, other) : robotArmAngles(other, q);
-    const std::array<double, 3> a = armAngles(all, arm);
-    double c = 0;
-    for (int i = 0; i < 3; ++i) {
-      const double e = (a[i] - target[i]) / thresholds[i];
-      c += e * e;
-    }
-    return c;
+    return armFitCost(armAnglesBeside(arm, q, other, robotArmAngles), target, thresholds);
   };
   // A grid over the ranges, 8 points per joint, finds the basin; the
   // coordinate search with a shrinking step then converges within it.
@@ -235,40 +221,18 @@ JointVector fitArmAngles(Arm arm, const std::array<double, 3>& target) {
       }
     }
   }
-  for (double step = 0.1; step > 1e-6; step *= 0.5) {
-    bool improved = true;
-    while (improved) {
-      improved = false;
-      for (std::size_t j = 0; j < kArmJoints; ++j) {
-        for (double sign : {1.0, -1.0}) {
-          JointVector candidate = best;
-          candidate[j] += sign * step;
-          candidate = limits.clamp(candidate);
-          const double c = cost(candidate);
-          if (c < bestCost - 1e-14) {
-            best = candidate;
-            bestCost = c;
-            improved = true;
-          }
-        }
-      }
-    }
-  }
-  return best;
+  SearchSteps steps;
+  steps.last = 1e-6;
+  steps.minGain = 1e-14;
+  return coordinateSearch(
+      best, kArmJoints, [](JointVector& joints, std::size_t j) -> double& { return joints[j]; },
+      [&limits](const JointVector& joints) { return limits.clamp(joints); }, cost, steps);
 }
 
 const JointVector& poseJoints(Arm arm, Pose pose) {
-  static const std::array<std::array<JointVector, kPoseCount>, 2> table = [] {
-    std::array<std::array<JointVector, kPoseCount>, 2> t;
-    for (Arm a : kArms) {
-      for (Pose p : kPoses) {
-        t[a == Arm::Left ? 0 : 1][poseIndex(p)] =
-            fitArmAngles(a, armAngles(referenceAngles(p, p), a));
-      }
-    }
-    return t;
-  }();
-  return table[arm == Arm::Left ? 0 : 1][poseIndex(pose)];
+  static const PoseTable<JointVector> table = fitPoseTable<JointVector>(
+      [](Arm a, Pose p) { return fitArmAngles(a, armAngles(referenceAngles(p, p), a)); });
+  return poseEntry(table, arm, pose);
 }
 
 }  // namespace icub

@@ -38,6 +38,7 @@
 #include <hammer/skeleton/skeleton.hpp>
 
 #include "macarena/macarena.hpp"
+#include "macarena/robot_arm.hpp"
 
 namespace HAMMER {
 namespace macarena {
@@ -68,14 +69,6 @@ struct JointLimits {
   bool contains(const JointVector& q) const;
 };
 
-/** Arm points of one forward-kinematics evaluation, body frame (x forward, y left, z up). */
-struct ArmPoints {
-  skeleton::Vector3 shoulder;
-  skeleton::Vector3 elbow;
-  skeleton::Vector3 wrist;
-  skeleton::Vector3 hand;  ///< centre of the palm, wrist joints at 0
-};
-
 /**
  * Forward kinematics of one arm from the DH tables (torso and wrist joints at
  * 0). @p q in radians, not checked against the limits.
@@ -96,9 +89,10 @@ skeleton::ArmAngles robotArmAngles(const JointVector& left, const JointVector& r
  * Joints that reproduce, as closely as the joint limits allow, the three
  * arm angles @p target (arm-shoulder, arm-hip, elbow) of @p arm: a
  * deterministic grid search over the joint ranges followed by a shrinking
- * coordinate search, minimising the squared angle errors divided by the
- * thresholds of the Macarena confidence function (0.6 rad, 0.6 rad, π/2).
- * The other arm rests.
+ * coordinate search (coordinateSearch(), robot_arm.hpp), minimising
+ * armFitCost(): the squared angle errors divided by the thresholds of the
+ * Macarena confidence function (armThresholds()). The other arm hangs beside
+ * the body.
  */
 JointVector fitArmAngles(Arm arm, const std::array<double, 3>& target);
 

@@ -11,22 +11,21 @@ namespace icub {
 
 const char* exclusionGroup(Arm arm) { return arm == Arm::Left ? "icub.left_arm" : "icub.right_arm"; }
 
+namespace {
+PositionInstruction poseInstruction(Arm arm, Pose pose, double duration) {
+  PositionInstruction instruction;
+  instruction.arm = arm;
+  instruction.targets = poseJoints(arm, pose);
+  instruction.duration = duration;
+  return instruction;
+}
+}  // namespace
+
 IcubPoseInverseModel::IcubPoseInverseModel(Arm arm, Pose pose, double duration)
-    : InverseModel(pairName(arm, pose), armAspects(arm)), arm_(arm), pose_(pose) {
-  instruction_.arm = arm;
-  instruction_.targets = poseJoints(arm, pose);
-  instruction_.duration = duration;
-  signals_ = makeSignals(instruction_);
-}
+    : PoseInverseModel(arm, pose, makeSignals(poseInstruction(arm, pose, duration))),
+      instruction_(poseInstruction(arm, pose, duration)) {}
 
-Signals::KPtr IcubPoseInverseModel::execute(const State::KPtr& /*current*/,
-                                            const State::KPtr& /*target*/,
-                                            const ConfidenceMap& /*dependencies*/) {
-  return signals_;
-}
-
-IcubForwardModel::IcubForwardModel(const Interpreter::Ptr& interpreter,
-                                   const IcubForwardOptions& options)
+IcubForwardModel::IcubForwardModel(const Interpreter::Ptr& interpreter, const IcubForwardOptions& options)
     : ForwardModel("icub_arms"),
       interpreter_(interpreter),
       options_(options),
@@ -38,10 +37,7 @@ IcubForwardModel::IcubForwardModel(const Interpreter::Ptr& interpreter,
 std::array<double, 3> IcubForwardModel::armAnglesAt(Arm arm, const JointVector& q) {
   // The other arm hangs at its resting joints; it does not enter this arm's angles.
   const Arm other = arm == Arm::Left ? Arm::Right : Arm::Left;
-  const JointVector& resting = poseJoints(other, Pose::Resting);
-  const skeleton::ArmAngles all =
-      arm == Arm::Left ? robotArmAngles(q, resting) : robotArmAngles(resting, q);
-  return armAngles(all, arm);
+  return armAnglesBeside(arm, q, poseJoints(other, Pose::Resting), robotArmAngles);
 }
 
 State::KPtr IcubForwardModel::execute(const Signals::KPtr& signals) {
@@ -72,8 +68,7 @@ State::KPtr IcubForwardModel::execute(const Signals::KPtr& signals) {
   return prediction;
 }
 
-IcubRobot::IcubRobot(const IcubRobotOptions& options)
-    : IcubRobot(Interpreter::simulated(), options) {}
+IcubRobot::IcubRobot(const IcubRobotOptions& options) : IcubRobot(Interpreter::simulated(), options) {}
 
 IcubRobot::IcubRobot(const Interpreter::Ptr& interpreter, const IcubRobotOptions& options)
     : interpreter_(interpreter),
@@ -85,8 +80,8 @@ void IcubRobot::registerPosePairs(Core& core) {
     PairOptions pairOptions;
     pairOptions.exclusionGroup = exclusionGroup(arm);
     for (Pose pose : kPoses) {
-      core.registerPair(boost::make_shared<IcubPoseInverseModel>(arm, pose, options_.moveDuration),
-                        forward_, pairOptions);
+      core.registerPair(boost::make_shared<IcubPoseInverseModel>(arm, pose, options_.moveDuration), forward_,
+                        pairOptions);
     }
   }
 }

@@ -34,6 +34,7 @@
 
 #include "macarena/icub/interpreter.hpp"
 #include "macarena/macarena.hpp"
+#include "macarena/robot_arm.hpp"
 #include "macarena/runner.hpp"
 
 namespace HAMMER {
@@ -44,29 +45,19 @@ namespace icub {
 const char* exclusionGroup(Arm arm);
 
 /**
- * Inverse model of one iCub pose: whatever the current State, the
- * PositionInstruction that takes the arm to poseJoints(arm, pose). The
- * Signals object is built once and shared.
+ * Inverse model of one iCub pose (a PoseInverseModel): whatever the current
+ * State, the PositionInstruction that takes the arm to poseJoints(arm, pose).
  *
  * Thread safety: immutable after construction.
  */
-class IcubPoseInverseModel : public InverseModel {
+class IcubPoseInverseModel : public PoseInverseModel {
  public:
   /** @param duration minimum duration of the move, seconds */
   IcubPoseInverseModel(Arm arm, Pose pose, double duration = 1.0);
-  Arm arm() const { return arm_; }
-  Pose pose() const { return pose_; }
   const PositionInstruction& instruction() const { return instruction_; }
 
- protected:
-  Signals::KPtr execute(const State::KPtr& current, const State::KPtr& target,
-                        const ConfidenceMap& dependencies) override;
-
  private:
-  Arm arm_;
-  Pose pose_;
   PositionInstruction instruction_;
-  Signals::KPtr signals_;
 };
 
 /** Settings of IcubForwardModel. */

@@ -61,16 +61,14 @@ class SimulatedArm::CallGuard {
   SimulatedArm& arm_;
 };
 
-SimulatedArm::SimulatedArm(const std::string& name, const JointLimits& limits,
-                           const JointVector& initial, double tick)
+SimulatedArm::SimulatedArm(const std::string& name, const JointLimits& limits, const JointVector& initial,
+                           double tick)
     : name_(name), limits_(limits), tick_(tick) {
   for (std::size_t j = 0; j < kArmJoints; ++j) {
-    if (!std::isfinite(limits.min[j]) || !std::isfinite(limits.max[j]) ||
-        limits.min[j] > limits.max[j] || !(limits.maxSpeed[j] > 0) ||
-        !(limits.maxAcceleration[j] > 0) || !std::isfinite(limits.maxSpeed[j]) ||
+    if (!std::isfinite(limits.min[j]) || !std::isfinite(limits.max[j]) || limits.min[j] > limits.max[j] ||
+        !(limits.maxSpeed[j] > 0) || !(limits.maxAcceleration[j] > 0) || !std::isfinite(limits.maxSpeed[j]) ||
         !std::isfinite(limits.maxAcceleration[j])) {
-      throw UsageError("simulated iCub arm \"" + name + "\": bad limits for joint " +
-                       armJointName(j));
+      throw UsageError("simulated iCub arm \"" + name + "\": bad limits for joint " + armJointName(j));
     }
   }
   if (!(tick > 0) || !std::isfinite(tick)) {
@@ -129,8 +127,7 @@ void SimulatedArm::velocityMove(const JointVector& velocities) {
   }
   ++commands_;
   for (std::size_t j = 0; j < kArmJoints; ++j) {
-    commandedVelocity_[j] =
-        std::max(-limits_.maxSpeed[j], std::min(limits_.maxSpeed[j], velocities[j]));
+    commandedVelocity_[j] = std::max(-limits_.maxSpeed[j], std::min(limits_.maxSpeed[j], velocities[j]));
   }
   mode_ = Mode::Velocity;
 }
@@ -244,8 +241,7 @@ Interpreter::Ptr Interpreter::simulated() {
   const JointLimits limits = JointLimits::icub();
   return boost::make_shared<Interpreter>(
       boost::make_shared<SimulatedArm>("left_arm", limits, poseJoints(Arm::Left, Pose::Resting)),
-      boost::make_shared<SimulatedArm>("right_arm", limits,
-                                       poseJoints(Arm::Right, Pose::Resting)));
+      boost::make_shared<SimulatedArm>("right_arm", limits, poseJoints(Arm::Right, Pose::Resting)));
 }
 
 ArmBackend& Interpreter::backend(Arm arm) const { return arm == Arm::Left ? *left_ : *right_; }

@@ -1,5 +1,7 @@
 #include "macarena/nao/nao_kinematics.hpp"
 
+#include "macarena/robot_arm.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -120,16 +122,7 @@ skeleton::Skeleton robotSkeleton(const ArmJoints& left, const ArmJoints& right) 
   s.set(Joint::HipCenter, Vector3(0, 0, -kHipOffsetZ));
   s.set(Joint::LeftHip, Vector3(0, kHipOffsetY, -kHipOffsetZ));
   s.set(Joint::RightHip, Vector3(0, -kHipOffsetY, -kHipOffsetZ));
-  const ArmPoints l = forwardKinematics(Arm::Left, left);
-  const ArmPoints r = forwardKinematics(Arm::Right, right);
-  s.set(Joint::LeftShoulder, l.shoulder);
-  s.set(Joint::LeftElbow, l.elbow);
-  s.set(Joint::LeftWrist, l.wrist);
-  s.set(Joint::LeftHand, l.hand);
-  s.set(Joint::RightShoulder, r.shoulder);
-  s.set(Joint::RightElbow, r.elbow);
-  s.set(Joint::RightWrist, r.wrist);
-  s.set(Joint::RightHand, r.hand);
+  setArms(s, forwardKinematics(Arm::Left, left), forwardKinematics(Arm::Right, right));
   return s;
 }
 
@@ -161,61 +154,25 @@ ArmJoints jointsForGeometry(Arm arm, const ArmGeometry& geometry) {
 }
 
 ArmJoints fitArmAngles(Arm arm, const std::array<double, 3>& target, const ArmJoints& start) {
-  const double thresholds[3] = {0.6, 0.6, 1.5707963267948966};
+  const std::array<double, 3> thresholds = armThresholds(arm);
   const Arm other = arm == Arm::Left ? Arm::Right : Arm::Left;
   const ArmJoints otherArm = jointsForGeometry(other, poseGeometry(other, Pose::Resting));
   const auto cost = [&](const ArmJoints& j) {
-    const skeleton::ArmAngles all =
-        arm == Arm::Left ? robotArmAngles(j, otherArm) : robotArmAngles(otherArm, j);
-    const std::array<double, 3> a = armAngles(all, arm);
-    double c = 0;
-    for (int i = 0; i < 3; ++i) {
-      const double e = (a[i] - target[i]) / thresholds[i];
-      c += e * e;
-    }
-    return c;
+    return armFitCost(armAnglesBeside(arm, j, otherArm, robotArmAngles), target, thresholds);
   };
-  ArmJoints best = clampToLimits(arm, start);
-  double bestCost = cost(best);
-  double* const coordinates[3] = {&best.shoulderPitch, &best.shoulderRoll, &best.elbowRoll};
-  // Coordinate search with a shrinking step: each pass tries +-step on every
-  // coordinate and keeps what lowers the cost; deterministic and, for three
-  // smooth coordinates, converged to well below a milliradian.
-  for (double step = 0.1; step > 1e-5; step *= 0.5) {
-    bool improved = true;
-    while (improved) {
-      improved = false;
-      for (double* c : coordinates) {
-        for (double sign : {1.0, -1.0}) {
-          const double saved = *c;
-          *c = saved + sign * step;
-          ArmJoints candidate = clampToLimits(arm, best);
-          *c = saved;
-          const double candidateCost = cost(candidate);
-          if (candidateCost < bestCost - 1e-12) {
-            best = candidate;
-            bestCost = candidateCost;
-            improved = true;
-          }
-        }
-      }
-    }
-  }
-  return best;
+  // ElbowYaw is not searched: none of the three angles sees it.
+  const auto coordinate = [](ArmJoints& j, std::size_t i) -> double& {
+    return i == 0 ? j.shoulderPitch : i == 1 ? j.shoulderRoll : j.elbowRoll;
+  };
+  const auto clamp = [arm](const ArmJoints& j) { return clampToLimits(arm, j); };
+  return coordinateSearch(clampToLimits(arm, start), 3, coordinate, clamp, cost);
 }
 
 ArmJoints poseJoints(Arm arm, Pose pose) {
-  static const std::array<std::array<ArmJoints, kPoseCount>, 2> table = [] {
-    std::array<std::array<ArmJoints, kPoseCount>, 2> t;
-    for (Arm a : kArms) {
-      for (Pose p : kPoses) {
-        const ArmJoints start = jointsForGeometry(a, poseGeometry(a, p));
-        t[a == Arm::Left ? 0 : 1][poseIndex(p)] = fitArmAngles(a, armAngles(referenceAngles(p, p), a), start);
-      }
-    }
-    return t;
-  }();
-  return table[arm == Arm::Left ? 0 : 1][poseIndex(pose)];
+  static const PoseTable<ArmJoints> table = fitPoseTable<ArmJoints>([](Arm a, Pose p) {
+    return fitArmAngles(a, armAngles(referenceAngles(p, p), a), jointsForGeometry(a, poseGeometry(a, p)));
+  });
+  return poseEntry(table, arm, pose);
 }
 
 }  // namespace nao

@@ -27,6 +27,7 @@
 #include <hammer/skeleton/skeleton.hpp>
 
 #include "macarena/macarena.hpp"
+#include "macarena/robot_arm.hpp"
 
 namespace HAMMER {
 namespace macarena {
@@ -94,14 +95,6 @@ struct Rotation {
   static Rotation aboutZ(double angle);
 };
 
-/** Points of one arm in the torso frame (metres). */
-struct ArmPoints {
-  skeleton::Vector3 shoulder;  ///< the ShoulderPitch/ShoulderRoll joint
-  skeleton::Vector3 elbow;     ///< the ElbowYaw/ElbowRoll joint
-  skeleton::Vector3 wrist;     ///< the WristYaw joint
-  skeleton::Vector3 hand;      ///< HandOffsetX beyond the wrist, on the forearm axis
-};
-
 /**
  * Forward kinematics of one arm:
  *
@@ -144,9 +137,10 @@ ArmJoints jointsForGeometry(Arm arm, const ArmGeometry& geometry);
  * Joint values within the limits whose arm angles (robotArmAngles()) come as
  * close as the Nao allows to @p target, the three angles of @p arm
  * (arm-shoulder, arm-hip, elbow): starting from @p start, a deterministic
- * coordinate search over ShoulderPitch, ShoulderRoll and ElbowRoll
- * minimises sum_i (e_i / theta_i)^2 with the thresholds of the Macarena
- * confidence function (0.6, 0.6, pi/2 rad). ElbowYaw keeps its start value
+ * coordinate search (coordinateSearch(), robot_arm.hpp) over ShoulderPitch,
+ * ShoulderRoll and ElbowRoll minimises armFitCost(), sum_i (e_i / theta_i)^2
+ * with the thresholds of the Macarena confidence function (armThresholds()),
+ * the other arm resting (its geometry, jointsForGeometry()). ElbowYaw keeps its start value
  * (it turns the plane of the elbow, which none of the three angles sees).
  */
 ArmJoints fitArmAngles(Arm arm, const std::array<double, 3>& target, const ArmJoints& start);

@@ -20,26 +20,20 @@ std::array<AspectKey, 3> angleKeys(Arm arm) {
   return {{AspectKey(n[0]), AspectKey(n[1]), AspectKey(n[2])}};
 }
 
+Signals::KPtr jointCommand(Arm arm, const ArmJoints& joints) {
+  const std::array<AspectKey, 4> keys = jointKeys(arm);
+  const Signals::Ptr s = Signals::make();
+  s->put(keys[0], joints.shoulderPitch);
+  s->put(keys[1], joints.shoulderRoll);
+  s->put(keys[2], joints.elbowYaw);
+  s->put(keys[3], joints.elbowRoll);
+  return s;
+}
+
 }  // namespace
 
 NaoPoseInverseModel::NaoPoseInverseModel(Arm arm, Pose pose)
-    : InverseModel(pairName(arm, pose), armAspects(arm)),
-      arm_(arm),
-      pose_(pose),
-      joints_(poseJoints(arm, pose)) {
-  const std::array<AspectKey, 4> keys = jointKeys(arm);
-  const Signals::Ptr s = Signals::make();
-  s->put(keys[0], joints_.shoulderPitch);
-  s->put(keys[1], joints_.shoulderRoll);
-  s->put(keys[2], joints_.elbowYaw);
-  s->put(keys[3], joints_.elbowRoll);
-  signals_ = s;
-}
-
-Signals::KPtr NaoPoseInverseModel::execute(const State::KPtr& /*current*/, const State::KPtr& /*target*/,
-                                           const ConfidenceMap& /*dependencies*/) {
-  return signals_;
-}
+    : PoseInverseModel(arm, pose, jointCommand(arm, poseJoints(arm, pose))), joints_(poseJoints(arm, pose)) {}
 
 NaoArmForwardModel::NaoArmForwardModel(Arm arm)
     : ForwardModel(std::string("nao_") + armName(arm) + "_arm"),
@@ -53,11 +47,10 @@ State::KPtr NaoArmForwardModel::execute(const Signals::KPtr& signals) {
   commanded.shoulderRoll = signals->get<double>(joints_[1]);
   commanded.elbowYaw = signals->get<double>(joints_[2]);
   commanded.elbowRoll = signals->get<double>(joints_[3]);
+  // The other arm rests; it does not enter this arm's angles.
   const Arm other = arm_ == Arm::Left ? Arm::Right : Arm::Left;
-  const ArmJoints resting = poseJoints(other, Pose::Resting);
-  const skeleton::ArmAngles all =
-      arm_ == Arm::Left ? robotArmAngles(commanded, resting) : robotArmAngles(resting, commanded);
-  const std::array<double, 3> mine = armAngles(all, arm_);
+  const std::array<double, 3> mine =
+      armAnglesBeside(arm_, commanded, poseJoints(other, Pose::Resting), robotArmAngles);
   const State::Ptr prediction = recycledState(buffer_);
   for (std::size_t i = 0; i < 3; ++i) prediction->put(angles_[i], mine[i]);
   return prediction;

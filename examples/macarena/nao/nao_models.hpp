@@ -28,6 +28,7 @@
 
 #include "macarena/macarena.hpp"
 #include "macarena/nao/nao_kinematics.hpp"
+#include "macarena/robot_arm.hpp"
 #include "macarena/runner.hpp"
 
 namespace HAMMER {
@@ -35,28 +36,19 @@ namespace macarena {
 namespace nao {
 
 /**
- * Inverse model of one Nao pose: whatever the current State, the command
- * that takes the arm to the pose (poseJoints()), as four double Signals
- * named jointNames(arm). The Signals object is built once and shared.
+ * Inverse model of one Nao pose (a PoseInverseModel): whatever the current
+ * State, the command that takes the arm to the pose (poseJoints()), as four
+ * double Signals named jointNames(arm).
  *
  * Thread safety: immutable after construction.
  */
-class NaoPoseInverseModel : public InverseModel {
+class NaoPoseInverseModel : public PoseInverseModel {
  public:
   NaoPoseInverseModel(Arm arm, Pose pose);
-  Arm arm() const { return arm_; }
-  Pose pose() const { return pose_; }
   const ArmJoints& joints() const { return joints_; }
 
- protected:
-  Signals::KPtr execute(const State::KPtr& current, const State::KPtr& target,
-                        const ConfidenceMap& dependencies) override;
-
  private:
-  Arm arm_;
-  Pose pose_;
   ArmJoints joints_;
-  Signals::KPtr signals_;
 };
 
 /**
