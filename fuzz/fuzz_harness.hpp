@@ -122,7 +122,8 @@ inline int msrc12Reader(const std::uint8_t* data, std::size_t size) {
       check(r.lastTimeUs() >= 0, "negative MSRC-12 time stamp accepted");
       // The reader multiplies by 1e-6, which may differ from t / 1e6 in the last bit.
       const double seconds = static_cast<double>(r.lastTimeUs()) / 1e6;
-      check(std::fabs(frame.time - seconds) <= 4 * std::numeric_limits<double>::epsilon() * std::max(1.0, seconds),
+      check(std::fabs(frame.time - seconds) <=
+                4 * std::numeric_limits<double>::epsilon() * std::max(1.0, seconds),
             "MSRC-12 time is not t / 1e6");
       check(frame.label == -1, "MSRC-12 frame with a label");
     });
@@ -404,7 +405,7 @@ inline int stateBuilder(const std::uint8_t* data, std::size_t size) {
           ids.push_back(AspectKey(viewed).id());
         }
         State& v = *view;
-        const std::uint32_t missing = v.bindView(state, ids);
+        const std::uint32_t missing = detail::ViewAccess::bindView(v, state, ids);
         std::uint32_t expectedMissing = detail::kNoAspect;
         for (std::size_t i = 0; i < viewNames.size(); ++i) {
           if (model.find(viewNames[i]) == nullptr) {
@@ -414,7 +415,7 @@ inline int stateBuilder(const std::uint8_t* data, std::size_t size) {
         }
         check(missing == expectedMissing, "bindView() reports the wrong missing aspect");
         if (missing == detail::kNoAspect) {
-          check(v.isView(), "bindView() did not make a view");
+          check(detail::ViewAccess::isView(v), "bindView() did not make a view");
           check(v.size() == viewNames.size(), "the view has the wrong size");
           check(v.names() == viewNames, "the view's names are not the subscription order");
           for (const std::string& viewed : viewNames)
@@ -426,7 +427,7 @@ inline int stateBuilder(const std::uint8_t* data, std::size_t size) {
           }
           // A copy of a view owns its values.
           State owned(v);
-          check(!owned.isView(), "a copy of a view is a view");
+          check(!detail::ViewAccess::isView(owned), "a copy of a view is a view");
           check(owned.names() == viewNames, "a copy of a view lost names");
         }
         // The view must not outlive a change of its source: drop it.

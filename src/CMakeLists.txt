@@ -1,5 +1,18 @@
+# hammer_library(<target> <export name> <sources...>): a library of the
+# package, exported as hammer::<export name>, with the public headers.
+function(hammer_library target export)
+  add_library(${target} ${ARGN})
+  add_library(hammer::${export} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+    EXPORT_NAME ${export} POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+endfunction()
+
 # ---------------------------------------------------------------- core library
-add_library(hammer
+hammer_library(hammer hammer
   aspect_key.cpp
   child_reset.cpp
   core.cpp
@@ -10,31 +23,15 @@ add_library(hammer
   schedule.cpp
   step_runner.cpp
   version.cpp)
-add_library(hammer::hammer ALIAS hammer)
-set_target_properties(hammer PROPERTIES
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-  EXPORT_NAME hammer POSITION_INDEPENDENT_CODE ON)
-target_include_directories(hammer PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(hammer PUBLIC cxx_std_17)
 target_link_libraries(hammer PUBLIC Boost::boost Threads::Threads PRIVATE Boost::thread $<BUILD_INTERFACE:hammer_build_flags>)
 
 # ------------------------------------------------------------ skeleton library
 # Kinect skeleton recordings and the arm-angle State; the core never depends on it.
-set(HAMMER_SKELETON_SOURCES
+hammer_library(hammer_skeleton skeleton
   skeleton/angles.cpp
   skeleton/features.cpp
   skeleton/readers.cpp
   skeleton/skeleton.cpp
   skeleton/writer.cpp)
-add_library(hammer_skeleton ${HAMMER_SKELETON_SOURCES})
-add_library(hammer::skeleton ALIAS hammer_skeleton)
-set_target_properties(hammer_skeleton PROPERTIES
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-  EXPORT_NAME skeleton POSITION_INDEPENDENT_CODE ON)
-target_include_directories(hammer_skeleton PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hammer_skeleton PUBLIC hammer PRIVATE $<BUILD_INTERFACE:hammer_build_flags>)
-

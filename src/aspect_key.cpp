@@ -64,11 +64,9 @@ AspectKey::AspectKey(const std::string& name) {
 
 AspectKey::AspectKey(const char* name) : AspectKey(std::string(name)) {}
 
-AspectKey AspectKey::fromId(std::uint32_t id) {
-  return AspectKey(id, &AspectRegistry::instance().name(id));
-}
-
 namespace detail {
+
+AspectKey aspectKey(std::uint32_t id) { return AspectKey(id, &AspectRegistry::instance().name(id)); }
 
 std::uint32_t findAspectId(const std::string& name) { return AspectRegistry::instance().find(name); }
 

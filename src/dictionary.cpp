@@ -111,10 +111,10 @@ std::vector<AspectKey> Dictionary::keys() const {
   std::vector<AspectKey> result;
   result.reserve(size());
   if (base_ == nullptr) {
-    for (const Slot& slot : slots_) result.push_back(AspectKey::fromId(slot.id));
+    for (const Slot& slot : slots_) result.push_back(aspectKey(slot.id));
   } else {
     for (std::int32_t pos : visible_)
-      result.push_back(AspectKey::fromId(base_->slots_[static_cast<std::size_t>(pos)].id));
+      result.push_back(aspectKey(base_->slots_[static_cast<std::size_t>(pos)].id));
   }
   return result;
 }
@@ -142,7 +142,7 @@ void Dictionary::putAny(const AspectKey& key, const boost::any& value) {
 
 bool Dictionary::erase(const std::string& name) {
   const std::uint32_t id = idOf(name);
-  return id != kNoAspect && erase(AspectKey::fromId(id));
+  return id != kNoAspect && erase(aspectKey(id));
 }
 
 bool Dictionary::erase(const AspectKey& key) {

@@ -38,14 +38,12 @@ Signals::KPtr InverseModel::compute(const State::KPtr& current, const State::KPt
 }
 
 SimpleInverseModel::SimpleInverseModel(const std::string& name, const StringVector& subscriptions,
-                                       const StringVector& dependencies,
-                                       const DependentFunction& function)
+                                       const StringVector& dependencies, const DependentFunction& function)
     : InverseModel(name, subscriptions, dependencies), function_(function) {
   if (!function_) throw RegistrationError(name, "the inverse function is empty");
 }
 
-SimpleInverseModel::Ptr SimpleInverseModel::make(const std::string& name,
-                                                 const StringVector& subscriptions,
+SimpleInverseModel::Ptr SimpleInverseModel::make(const std::string& name, const StringVector& subscriptions,
                                                  const Function& function) {
   if (!function) throw RegistrationError(name, "the inverse function is empty");
   DependentFunction adapter = [function](const State::KPtr& current, const State::KPtr& target,
@@ -53,8 +51,7 @@ SimpleInverseModel::Ptr SimpleInverseModel::make(const std::string& name,
   return boost::make_shared<SimpleInverseModel>(name, subscriptions, StringVector(), adapter);
 }
 
-SimpleInverseModel::Ptr SimpleInverseModel::make(const std::string& name,
-                                                 const StringVector& subscriptions,
+SimpleInverseModel::Ptr SimpleInverseModel::make(const std::string& name, const StringVector& subscriptions,
                                                  const StringVector& dependencies,
                                                  const DependentFunction& function) {
   return boost::make_shared<SimpleInverseModel>(name, subscriptions, dependencies, function);

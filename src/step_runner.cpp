@@ -69,8 +69,8 @@ void StepRunner::runPair(const PairSpec& pair, PairRun& run, const StepInput& st
   }
   if (run.error) failures_.fetch_add(1, std::memory_order_relaxed);
   // Views a model kept now share ownership of the State they show.
-  if (run.current.held()) run.current.edit().pin(step.current);
-  if (step.target && run.target.held()) run.target.edit().pin(step.target);
+  if (run.current.held()) ViewAccess::pin(run.current.edit(), step.current);
+  if (step.target && run.target.held()) ViewAccess::pin(run.target.edit(), step.target);
 }
 
 // The pair's input: the step's State restricted to its subscriptions, as a
@@ -79,7 +79,7 @@ inline void StepRunner::bind(const PairSpec& pair, PairRun& run, const StepInput
   // A view that a model kept from an earlier step must never change under
   // it: such a view was pinned to its source and is replaced here.
   run.current.renewIfHeld();
-  const std::uint32_t missing = run.current.edit().bindView(*step.current, pair.subscriptions);
+  const std::uint32_t missing = ViewAccess::bindView(run.current.edit(), *step.current, pair.subscriptions);
   if (missing != kNoAspect) throw MissingAspectError(aspectName(missing), "the input State");
 }
 
@@ -87,7 +87,7 @@ inline void StepRunner::bind(const PairSpec& pair, PairRun& run, const StepInput
 // step t-1 (decay is 1 unless the pair asked otherwise: the paper's c += f).
 inline void StepRunner::evaluate(const PairSpec& pair, PairRun& run, const StepInput& step) {
   run.predicted.renewIfHeld();
-  run.predicted.edit().bindView(*run.prediction, pair.subscriptions);
+  ViewAccess::bindView(run.predicted.edit(), *run.prediction, pair.subscriptions);
   const double delta = (*pair.confidence)(pair.name, *run.current.get(), *run.predicted.get());
   run.prediction.reset();
   // A finite delta can still overflow a finite sum to an infinity (and the
@@ -112,7 +112,7 @@ inline void StepRunner::predict(const PairSpec& pair, PairRun& run, const StepIn
   const State::KPtr* target = &step.target;
   if (step.target) {
     run.target.renewIfHeld();
-    run.target.edit().bindView(*step.target, pair.subscriptions);
+    ViewAccess::bindView(run.target.edit(), *step.target, pair.subscriptions);
     target = &run.target.shared();
   }
   stage = ModelError::Stage::Inverse;
@@ -121,7 +121,8 @@ inline void StepRunner::predict(const PairSpec& pair, PairRun& run, const StepIn
   State::KPtr prediction = pair.forward->compute(signals);
   stage = ModelError::Stage::Prediction;
   for (std::uint32_t id : pair.subscriptions)
-    if (prediction->position(id) < 0) throw PredictionError(pair.name, step.index, aspectName(id));
+    if (ViewAccess::position(*prediction, id) < 0)
+      throw PredictionError(pair.name, step.index, aspectName(id));
   run.prediction = std::move(prediction);
 }
 

@@ -15,7 +15,7 @@ TEST(AspectKey, SameNameSameId) {
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
   EXPECT_EQ(a.name(), "left_elbow");
-  EXPECT_EQ(AspectKey::fromId(c.id()).name(), "right_elbow");
+  EXPECT_EQ(detail::aspectKey(c.id()).name(), "right_elbow");
   EXPECT_EQ(detail::findAspectId("left_elbow"), a.id());
   EXPECT_EQ(detail::findAspectId("no-such-aspect-ever"), detail::kNoAspect);
 }

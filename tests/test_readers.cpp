@@ -566,16 +566,19 @@ TEST(OpenRecording, PicksTheFormatByContent) {
   {
     std::unique_ptr<SkeletonReader> r = openRecording(kDataDir + "nite_session.csv");
     EXPECT_NE(dynamic_cast<CsvSkeletonReader*>(r.get()), nullptr);
+    EXPECT_EQ(r->format(), RecordingFormat::Csv);
     EXPECT_EQ(readAll(*r).size(), 2u);
   }
   {
     std::unique_ptr<SkeletonReader> r = openRecording(kDataDir + "msrc12_synthetic.csv");
     EXPECT_NE(dynamic_cast<Msrc12Reader*>(r.get()), nullptr);
+    EXPECT_EQ(r->format(), RecordingFormat::Msrc12);
     EXPECT_EQ(readAll(*r).size(), 2u);
   }
   {
     std::unique_ptr<SkeletonReader> r = openRecording(kDataDir + "precog_synthetic.csv");
     EXPECT_NE(dynamic_cast<PrecogReader*>(r.get()), nullptr);
+    EXPECT_EQ(r->format(), RecordingFormat::Precog);
     EXPECT_EQ(readAll(*r).size(), 3u);
   }
 }

@@ -139,8 +139,8 @@ TEST(State, ViewExposesExactlyTheBoundAspects) {
   source.put<double>("c", 3.0);
   State view;
   const std::vector<std::uint32_t> ids{AspectKey("c").id(), AspectKey("a").id()};
-  EXPECT_EQ(view.bindView(source, ids), detail::kNoAspect);
-  EXPECT_TRUE(view.isView());
+  EXPECT_EQ(detail::ViewAccess::bindView(view, source, ids), detail::kNoAspect);
+  EXPECT_TRUE(detail::ViewAccess::isView(view));
   EXPECT_EQ(view.size(), 2u);
   EXPECT_EQ(view.names(), (StringVector{"c", "a"}));
   EXPECT_EQ(view.get<double>("a"), 1.0);
@@ -149,7 +149,7 @@ TEST(State, ViewExposesExactlyTheBoundAspects) {
   EXPECT_EQ(view.find<double>("c"), source.find<double>("c"));
   // A copy of a view owns its values.
   State copy = view;
-  EXPECT_FALSE(copy.isView());
+  EXPECT_FALSE(detail::ViewAccess::isView(copy));
   EXPECT_EQ(copy.names(), (StringVector{"c", "a"}));
   EXPECT_EQ(copy.get<double>("c"), 3.0);
 }
@@ -162,9 +162,9 @@ TEST(State, ViewReportsMissingAndRebinds) {
   second.put<double>("a", 4.0);
   State view;
   const std::vector<std::uint32_t> ids{AspectKey("a").id(), AspectKey("b").id()};
-  EXPECT_EQ(view.bindView(first, ids), AspectKey("b").id());
+  EXPECT_EQ(detail::ViewAccess::bindView(view, first, ids), AspectKey("b").id());
   EXPECT_EQ(view.size(), 1u);
-  EXPECT_EQ(view.bindView(second, ids), detail::kNoAspect);
+  EXPECT_EQ(detail::ViewAccess::bindView(view, second, ids), detail::kNoAspect);
   EXPECT_EQ(view.get<double>("a"), 4.0);
   EXPECT_EQ(view.get<double>("b"), 5.0);
 }
@@ -173,9 +173,9 @@ TEST(State, PutOnAViewMaterialisesIt) {
   State source;
   source.put<double>("a", 1.0);
   State view;
-  view.bindView(source, {AspectKey("a").id()});
+  detail::ViewAccess::bindView(view, source, {AspectKey("a").id()});
   view.put<double>("z", 9.0);
-  EXPECT_FALSE(view.isView());
+  EXPECT_FALSE(detail::ViewAccess::isView(view));
   EXPECT_EQ(view.get<double>("a"), 1.0);
   EXPECT_FALSE(source.has("z"));
 }

@@ -102,8 +102,9 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
   result.robot = robot.name();
   int leftColumn = -1;
   int rightColumn = -1;
-  const auto* csv = dynamic_cast<const skeleton::CsvSkeletonReader*>(reader.get());
-  if (csv != nullptr) {
+  const skeleton::CsvSkeletonReader* csv = nullptr;
+  if (reader->format() == skeleton::RecordingFormat::Csv) {
+    csv = static_cast<const skeleton::CsvSkeletonReader*>(reader.get());
     leftColumn = columnIndex(csv->extraColumns(), "left_pose");
     rightColumn = columnIndex(csv->extraColumns(), "right_pose");
     result.expectedPerformances = expectedPerformances(csv->comments());

@@ -9,6 +9,13 @@
 
 namespace HAMMER {
 
+class AspectKey;
+
+namespace detail {
+/** The key of an id previously handed out (internal). */
+AspectKey aspectKey(std::uint32_t id);
+}  // namespace detail
+
 /**
  * An aspect name resolved once, for O(1) access without hashing.
  *
@@ -39,10 +46,8 @@ class AspectKey {
   friend bool operator!=(const AspectKey& a, const AspectKey& b) { return a.id_ != b.id_; }
   friend bool operator<(const AspectKey& a, const AspectKey& b) { return a.id_ < b.id_; }
 
-  /** The key of an id previously handed out (internal use). */
-  static AspectKey fromId(std::uint32_t id);
-
  private:
+  friend AspectKey detail::aspectKey(std::uint32_t id);
   AspectKey(std::uint32_t id, const std::string* name) : id_(id), name_(name) {}
   std::uint32_t id_;
   const std::string* name_;

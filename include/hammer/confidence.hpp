@@ -29,8 +29,7 @@ typedef std::map<std::string, double> ConfidenceMap;
  * The function is called from worker threads, concurrently for different
  * pairs: it must not modify shared data without protecting it.
  */
-typedef boost::function<double(const std::string& pair, const State& actual,
-                               const State& predicted)>
+typedef boost::function<double(const std::string& pair, const State& actual, const State& predicted)>
     ConfidenceFunction;
 
 }  // namespace HAMMER

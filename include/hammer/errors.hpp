@@ -71,8 +71,7 @@ class MissingAspectError : public AspectError {
 class AspectTypeError : public AspectError {
  public:
   /** Types are given demangled, e.g. "double" and "std::vector<int>". */
-  AspectTypeError(const std::string& aspect, const std::string& storedType,
-                  const std::string& requestedType);
+  AspectTypeError(const std::string& aspect, const std::string& storedType, const std::string& requestedType);
   const std::string& storedType() const { return storedType_; }
   const std::string& requestedType() const { return requestedType_; }
 
@@ -137,8 +136,7 @@ class NonFiniteConfidenceError : public ModelError {
 /** Malformed input file: names file, line and column (both 1-based; 0 when unknown). */
 class ParseError : public Error {
  public:
-  ParseError(const std::string& file, std::size_t line, std::size_t column,
-             const std::string& message);
+  ParseError(const std::string& file, std::size_t line, std::size_t column, const std::string& message);
   const std::string& file() const { return file_; }
   std::size_t line() const { return line_; }
   std::size_t column() const { return column_; }

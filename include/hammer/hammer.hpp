@@ -12,4 +12,5 @@
 #include <hammer/forward_model.hpp>
 #include <hammer/inverse_model.hpp>
 #include <hammer/state.hpp>
+#include <hammer/string_vector.hpp>
 #include <hammer/version.hpp>

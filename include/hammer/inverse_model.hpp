@@ -88,13 +88,11 @@ class SimpleInverseModel : public InverseModel {
   /** f(current, target) */
   typedef boost::function<Signals::KPtr(const State::KPtr&, const State::KPtr&)> Function;
   /** f(current, target, confidences of the dependencies) */
-  typedef boost::function<Signals::KPtr(const State::KPtr&, const State::KPtr&,
-                                        const ConfidenceMap&)>
+  typedef boost::function<Signals::KPtr(const State::KPtr&, const State::KPtr&, const ConfidenceMap&)>
       DependentFunction;
 
   /** A model without dependencies. Accepts functions, lambdas, boost/std::function. */
-  static Ptr make(const std::string& name, const StringVector& subscriptions,
-                  const Function& function);
+  static Ptr make(const std::string& name, const StringVector& subscriptions, const Function& function);
   /** A model that depends on the pairs named in @p dependencies. */
   static Ptr make(const std::string& name, const StringVector& subscriptions,
                   const StringVector& dependencies, const DependentFunction& function);

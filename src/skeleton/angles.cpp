@@ -22,21 +22,20 @@ constexpr Side kRight = {Joint::RightShoulder, Joint::RightElbow, Joint::RightWr
 Vector3 segment(const Skeleton& f, Joint from, Joint to) {
   const Vector3 v = f[to].position - f[from].position;
   if (v.norm() < kMinSegment) {
-    throw MissingJointError(to, std::string("cannot compute an arm angle: ") + jointName(from) +
-                                    " and " + jointName(to) + " are at the same position");
+    throw MissingJointError(to, std::string("cannot compute an arm angle: ") + jointName(from) + " and " +
+                                    jointName(to) + " are at the same position");
   }
   return v;
 }
 
 void require(const Skeleton& f, Joint j, const char* what) {
   if (!f.has(j)) {
-    throw MissingJointError(j, std::string("cannot compute ") + what + ": joint " + jointName(j) +
-                                   " is not tracked");
+    throw MissingJointError(
+        j, std::string("cannot compute ") + what + ": joint " + jointName(j) + " is not tracked");
   }
 }
 
-void armAngles(const Skeleton& f, const Side& side, double& armShoulder, double& armHip,
-               double& elbow) {
+void armAngles(const Skeleton& f, const Side& side, double& armShoulder, double& armHip, double& elbow) {
   require(f, side.shoulder, "the arm angles");
   require(f, side.elbow, "the arm angles");
   const Vector3 upperArm = segment(f, side.shoulder, side.elbow);

@@ -174,8 +174,8 @@ class Scanner {
     if (std::fabs(v) > limit) {
       char bound[32];
       std::snprintf(bound, sizeof bound, "%g", limit);
-      fail(p, "value " + quote(p, static_cast<std::size_t>(r.ptr - p)) + " out of range (|v| > " +
-                  bound + ")");
+      fail(p,
+           "value " + quote(p, static_cast<std::size_t>(r.ptr - p)) + " out of range (|v| > " + bound + ")");
     }
     if (r.ptr < end_ && *r.ptr != separator && *r.ptr != ' ') {
       failBadNumber(p, separator);
@@ -189,15 +189,14 @@ class Scanner {
     Int v = 0;
     const std::from_chars_result r = std::from_chars(p, end_, v);
     if (r.ec == std::errc::result_out_of_range) {
-      fail(p, std::string(what) + " out of range: " +
-                  quote(p, static_cast<std::size_t>(tokenEnd(p, end_, separator) - p)));
+      fail(p, std::string(what) +
+                  " out of range: " + quote(p, static_cast<std::size_t>(tokenEnd(p, end_, separator) - p)));
     }
-    if (r.ec != std::errc() || r.ptr == p ||
-        (r.ptr < end_ && *r.ptr != separator && *r.ptr != ' ')) {
+    if (r.ec != std::errc() || r.ptr == p || (r.ptr < end_ && *r.ptr != separator && *r.ptr != ' ')) {
       const char* t = tokenEnd(p, end_, separator);
       if (t == p && p == end_) fail(p, std::string("missing ") + what + " at end of line");
-      fail(p, std::string(what) + " is not an integer: " +
-                  quote(p, static_cast<std::size_t>(std::max(t, p + 1) - p)));
+      fail(p, std::string(what) +
+                  " is not an integer: " + quote(p, static_cast<std::size_t>(std::max(t, p + 1) - p)));
     }
     p = r.ptr;
     return v;
@@ -236,24 +235,30 @@ std::unique_ptr<std::ifstream> openFile(const std::string& path) {
 // person's right shoulder has the larger x, as SDK SHOULDER_RIGHT does), so
 // SDK "left" maps to the person's left without mirroring.
 const Joint kSdkOrder[kJointCount] = {
-    Joint::HipCenter,     Joint::Spine,      Joint::ShoulderCenter, Joint::Head,
-    Joint::LeftShoulder,  Joint::LeftElbow,  Joint::LeftWrist,      Joint::LeftHand,
-    Joint::RightShoulder, Joint::RightElbow, Joint::RightWrist,     Joint::RightHand,
-    Joint::LeftHip,       Joint::LeftKnee,   Joint::LeftAnkle,      Joint::LeftFoot,
-    Joint::RightHip,      Joint::RightKnee,  Joint::RightAnkle,     Joint::RightFoot};
+    Joint::HipCenter,  Joint::Spine,     Joint::ShoulderCenter, Joint::Head,          Joint::LeftShoulder,
+    Joint::LeftElbow,  Joint::LeftWrist, Joint::LeftHand,       Joint::RightShoulder, Joint::RightElbow,
+    Joint::RightWrist, Joint::RightHand, Joint::LeftHip,        Joint::LeftKnee,      Joint::LeftAnkle,
+    Joint::LeftFoot,   Joint::RightHip,  Joint::RightKnee,      Joint::RightAnkle,    Joint::RightFoot};
 
 const char* const kPrecogHeader[kJointCount] = {
-    "HipCenter", "Spine",      "ShoulderCenter", "Head",     "ShoulderLeft", "ElbowLeft",
-    "WristLeft", "HandLeft",   "ShoulderRight",  "ElbowRight", "WristRight", "HandRight",
-    "HipLeft",   "KneeLeft",   "AnkleLeft",      "FootLeft", "HipRight",     "KneeRight",
-    "AnkleRight", "FootRight"};
+    "HipCenter", "Spine",         "ShoulderCenter", "Head",       "ShoulderLeft", "ElbowLeft", "WristLeft",
+    "HandLeft",  "ShoulderRight", "ElbowRight",     "WristRight", "HandRight",    "HipLeft",   "KneeLeft",
+    "AnkleLeft", "FootLeft",      "HipRight",       "KneeRight",  "AnkleRight",   "FootRight"};
 
 constexpr int kPrecogMaxLabel = 8;
 
-const char* const kGestureNames[12] = {"lift outstretched arms", "Duck",  "Push right",
-                                       "Goggles",                "Wind it up", "Shoot",
-                                       "Bow",                    "Throw", "Had enough",
-                                       "Change weapon",          "Beat both", "Kick"};
+const char* const kGestureNames[12] = {"lift outstretched arms",
+                                       "Duck",
+                                       "Push right",
+                                       "Goggles",
+                                       "Wind it up",
+                                       "Shoot",
+                                       "Bow",
+                                       "Throw",
+                                       "Had enough",
+                                       "Change weapon",
+                                       "Beat both",
+                                       "Kick"};
 
 }  // namespace
 
@@ -275,12 +280,9 @@ void SkeletonReader::fail(std::size_t column, const std::string& message) const 
 
 // ------------------------------------------------------------- CsvSkeletonReader
 
-CsvSkeletonReader::CsvSkeletonReader(const std::string& path) : SkeletonReader(path) {
-  readHeader();
-}
+CsvSkeletonReader::CsvSkeletonReader(const std::string& path) : SkeletonReader(path) { readHeader(); }
 
-CsvSkeletonReader::CsvSkeletonReader(std::istream& in, const std::string& name)
-    : SkeletonReader(in, name) {
+CsvSkeletonReader::CsvSkeletonReader(std::istream& in, const std::string& name) : SkeletonReader(in, name) {
   readHeader();
 }
 
@@ -302,8 +304,8 @@ void CsvSkeletonReader::readHeader() {
       std::size_t skip = (length > 1 && line[1] == ' ') ? 2 : 1;
       commentBytes += length;
       if (commentBytes > kMaxLineLength) {
-        fail(1, "comment lines before the header exceed " + std::to_string(kMaxLineLength) +
-                    " bytes in total");
+        fail(1,
+             "comment lines before the header exceed " + std::to_string(kMaxLineLength) + " bytes in total");
       }
       comments_.emplace_back(line + skip, length - skip);
       continue;
@@ -368,8 +370,7 @@ void CsvSkeletonReader::readHeader() {
       if (cols[axis] == 0) {
         const std::size_t at = std::max({cols[0], cols[1], cols[2]});
         fail(at, std::string("joint ") + jointName(static_cast<Joint>(j)) + " has no '" +
-                     jointName(static_cast<Joint>(j)) + "_" + static_cast<char>('x' + axis) +
-                     "' column");
+                     jointName(static_cast<Joint>(j)) + "_" + static_cast<char>('x' + axis) + "' column");
       }
     }
     order.emplace_back(std::min({cols[0], cols[1], cols[2]}), static_cast<Joint>(j));
@@ -433,7 +434,9 @@ bool CsvSkeletonReader::next(Skeleton& frame) {
         }
         case ColumnKind::Extra: {
           const char* bad = findControl(p, q);
-          if (bad != nullptr) s.fail(bad, "control character in column " + quote(extraColumns_[c.extra].data(), extraColumns_[c.extra].size()));
+          if (bad != nullptr)
+            s.fail(bad, "control character in column " +
+                            quote(extraColumns_[c.extra].data(), extraColumns_[c.extra].size()));
           extraValues_[c.extra].assign(p, q);
           break;
         }
@@ -443,8 +446,8 @@ bool CsvSkeletonReader::next(Skeleton& frame) {
       p = q + 1;
     }
     if (field < columns_.size()) {
-      s.fail(e, "truncated line: " + std::to_string(field) + " of " +
-                    std::to_string(columns_.size()) + " fields");
+      s.fail(e, "truncated line: " + std::to_string(field) + " of " + std::to_string(columns_.size()) +
+                    " fields");
     }
     bool any = false;
     for (const Joint j : joints_) {
@@ -495,8 +498,7 @@ bool Msrc12Reader::next(Skeleton& frame) {
     for (std::size_t i = 1; i < kNumbers; ++i) {
       while (p < e && *p == ' ') ++p;
       if (p == e) {
-        s.fail(p, "truncated line: " + std::to_string(i) + " of " + std::to_string(kNumbers) +
-                      " numbers");
+        s.fail(p, "truncated line: " + std::to_string(i) + " of " + std::to_string(kNumbers) + " numbers");
       }
       values[i - 1] = s.number(p, kMaxCoordinate, ' ');
     }
@@ -505,8 +507,7 @@ bool Msrc12Reader::next(Skeleton& frame) {
       s.fail(p, "too many fields: expected " + std::to_string(kNumbers) + " numbers");
     }
     if (lastTimeUs_ > t && frames_ + skipped_ > 0) {
-      s.fail(timeAt, "time goes backwards: " + std::to_string(t) + " after " +
-                         std::to_string(lastTimeUs_));
+      s.fail(timeAt, "time goes backwards: " + std::to_string(t) + " after " + std::to_string(lastTimeUs_));
     }
     lastTimeUs_ = t;
 
@@ -717,12 +718,13 @@ std::vector<Tag> readTagstream(std::istream& in, const std::string& name) {
     if (tick > kMaxTick) s.fail(line, "tick too large to convert to microseconds");
     if (p == e || *p != ';') s.fail(p, "expected ';' after the tick");
     if (!tags.empty() && tick < tags.back().tick) {
-      s.fail(line, "ticks not sorted: " + std::to_string(tick) + " after " +
-                       std::to_string(tags.back().tick));
+      s.fail(line,
+             "ticks not sorted: " + std::to_string(tick) + " after " + std::to_string(tags.back().tick));
     }
     ++p;
     const char* text = p;
-    if (p == e || *p != 'G') s.fail(p, "expected a gesture 'G<n> <name>', found " + quote(p, static_cast<std::size_t>(e - p)));
+    if (p == e || *p != 'G')
+      s.fail(p, "expected a gesture 'G<n> <name>', found " + quote(p, static_cast<std::size_t>(e - p)));
     ++p;
     const char* numberAt = p;
     int gesture = 0;

@@ -9,10 +9,10 @@ namespace {
 
 // Indexed by jointIndex(); must follow the order of enum class Joint.
 const char* const kJointNames[kJointCount] = {
-    "head",          "shoulder_center", "spine",       "hip_center",  "left_shoulder",
-    "left_elbow",    "left_wrist",      "left_hand",   "right_shoulder", "right_elbow",
-    "right_wrist",   "right_hand",      "left_hip",    "left_knee",   "left_ankle",
-    "left_foot",     "right_hip",       "right_knee",  "right_ankle", "right_foot"};
+    "head",        "shoulder_center", "spine",      "hip_center",     "left_shoulder",
+    "left_elbow",  "left_wrist",      "left_hand",  "right_shoulder", "right_elbow",
+    "right_wrist", "right_hand",      "left_hip",   "left_knee",      "left_ankle",
+    "left_foot",   "right_hip",       "right_knee", "right_ankle",    "right_foot"};
 
 bool equals(const char* name, std::size_t length, const char* literal) {
   return std::strlen(literal) == length && std::memcmp(name, literal, length) == 0;
@@ -66,10 +66,9 @@ const std::vector<Joint>& allJoints() {
 
 const std::vector<Joint>& niteJoints() {
   static const std::vector<Joint> joints = {
-      Joint::Head,          Joint::ShoulderCenter, Joint::Spine,        Joint::LeftShoulder,
-      Joint::LeftElbow,     Joint::LeftHand,       Joint::RightShoulder, Joint::RightElbow,
-      Joint::RightHand,     Joint::LeftHip,        Joint::LeftKnee,     Joint::LeftFoot,
-      Joint::RightHip,      Joint::RightKnee,      Joint::RightFoot};
+      Joint::Head,     Joint::ShoulderCenter, Joint::Spine,      Joint::LeftShoulder, Joint::LeftElbow,
+      Joint::LeftHand, Joint::RightShoulder,  Joint::RightElbow, Joint::RightHand,    Joint::LeftHip,
+      Joint::LeftKnee, Joint::LeftFoot,       Joint::RightHip,   Joint::RightKnee,    Joint::RightFoot};
   return joints;
 }
 

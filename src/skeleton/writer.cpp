@@ -82,7 +82,8 @@ void CsvSkeletonWriter::writeHeader(const std::vector<std::string>& comments) {
   }
   std::string header;
   for (const std::string& c : comments) {
-    if (hasControl(c)) throw UsageError("CsvSkeletonWriter: comment contains a control character or line break");
+    if (hasControl(c))
+      throw UsageError("CsvSkeletonWriter: comment contains a control character or line break");
     header += "# ";
     header += c;
     header += '\n';

@@ -15,13 +15,12 @@
 
 #include <hammer/aspect_key.hpp>
 #include <hammer/errors.hpp>
+#include <hammer/string_vector.hpp>
 
 namespace HAMMER {
-
-/** A list of names: subscriptions, dependencies, aspect names. */
-typedef std::vector<std::string> StringVector;
-
 namespace detail {
+
+struct ViewAccess;
 
 /** Demangled name of a type, e.g. "std::vector<double>". */
 std::string typeName(const std::type_info& type);
@@ -124,21 +123,6 @@ class Dictionary {
   /** Removes every aspect. Capacity is kept. */
   void clear();
 
-  /** Position of @p id in storage(), or -1 (internal; used by the Core). */
-  std::int32_t position(std::uint32_t id) const { return id < index_.size() ? index_[id] : -1; }
-
-  /**
-   * Makes this dictionary a view of @p source restricted to @p ids
-   * (internal; used by the Core). The view stays valid while @p source is
-   * alive and unchanged; pin() ties their lifetimes together.
-   * @return the first id that @p source lacks, or kNoAspect if it holds all.
-   */
-  std::uint32_t bindView(const Dictionary& source, const std::vector<std::uint32_t>& ids);
-  /** Keeps @p owner (the source of this view) alive as long as this view. */
-  void pin(const boost::shared_ptr<const void>& owner) { pin_ = owner; }
-  /** True if this dictionary is a view of another one. */
-  bool isView() const { return base_ != nullptr; }
-
  protected:
   explicit Dictionary(const char* kind) : kind_(kind) {}
   /** Copies are always owning, even when @p other is a view. */
@@ -149,6 +133,23 @@ class Dictionary {
   ~Dictionary();
 
  private:
+  // The view machinery is the Core's: reached through detail::ViewAccess.
+  friend struct ViewAccess;
+
+  /** Position of @p id in storage(), or -1. */
+  std::int32_t position(std::uint32_t id) const { return id < index_.size() ? index_[id] : -1; }
+  /**
+   * Makes this dictionary a view of @p source restricted to @p ids. The view
+   * stays valid while @p source is alive and unchanged; pin() ties their
+   * lifetimes together.
+   * @return the first id that @p source lacks, or kNoAspect if it holds all.
+   */
+  std::uint32_t bindView(const Dictionary& source, const std::vector<std::uint32_t>& ids);
+  /** Keeps @p owner (the source of this view) alive as long as this view. */
+  void pin(const boost::shared_ptr<const void>& owner) { pin_ = owner; }
+  /** True if this dictionary is a view of another one. */
+  bool isView() const { return base_ != nullptr; }
+
   struct Slot {
     Slot(std::uint32_t i, const std::string* n) : id(i), name(n) {}
     Slot(const Slot& other)
@@ -219,6 +220,24 @@ class Dictionary {
   // an unchanged id means the same dictionary with the same positions.
   std::uint64_t layout_ = nextLayoutId();
   std::uint64_t boundLayout_ = 0;  // for a view: layout_ of the owning source when bound
+};
+
+/**
+ * What the Core does with State and Signals that users never do: restrict a
+ * dictionary to a pair's subscriptions without copying (a view), tie a kept
+ * view to its source, find an aspect's position. Internal to HAMMER (the
+ * Core, its tests and fuzzers); not part of the public API.
+ */
+struct ViewAccess {
+  static std::int32_t position(const Dictionary& dictionary, std::uint32_t id) {
+    return dictionary.position(id);
+  }
+  static std::uint32_t bindView(Dictionary& view, const Dictionary& source,
+                                const std::vector<std::uint32_t>& ids) {
+    return view.bindView(source, ids);
+  }
+  static void pin(Dictionary& view, const boost::shared_ptr<const void>& owner) { view.pin(owner); }
+  static bool isView(const Dictionary& dictionary) { return dictionary.isView(); }
 };
 
 }  // namespace detail

@@ -23,8 +23,8 @@
 
 #include <hammer/aspect_key.hpp>
 #include <hammer/detail/dictionary.hpp>
-#include <hammer/state.hpp>
 #include <hammer/skeleton/skeleton.hpp>
+#include <hammer/state.hpp>
 
 namespace HAMMER {
 namespace skeleton {

@@ -42,12 +42,22 @@ constexpr std::size_t kMaxLineLength = std::size_t(1) << 20;
 /** Largest accepted |coordinate| in metres: anything larger is not a position. */
 constexpr double kMaxCoordinate = 1e6;
 
+/** The recording formats a SkeletonReader reads (docs/recording_format.md). */
+enum class RecordingFormat {
+  Csv,     ///< the project's own CSV (CsvSkeletonReader)
+  Msrc12,  ///< MSRC-12 skeleton files (Msrc12Reader)
+  Precog   ///< PRECOG recordings (PrecogReader)
+};
+
 /** Base of the frame-by-frame readers. */
 class SkeletonReader {
  public:
   virtual ~SkeletonReader();
   SkeletonReader(const SkeletonReader&) = delete;
   SkeletonReader& operator=(const SkeletonReader&) = delete;
+
+  /** The format this reader reads: what a caller of openRecording() got. */
+  virtual RecordingFormat format() const = 0;
 
   /**
    * Reads the next frame with at least one tracked joint into @p frame
@@ -103,6 +113,8 @@ class CsvSkeletonReader : public SkeletonReader {
   CsvSkeletonReader(std::istream& in, const std::string& name);
   ~CsvSkeletonReader() override;
 
+  RecordingFormat format() const override { return RecordingFormat::Csv; }
+
   bool next(Skeleton& frame) override;
 
   /** The joints the header names, in column order of their `_x` column. */
@@ -120,8 +132,8 @@ class CsvSkeletonReader : public SkeletonReader {
   enum class ColumnKind : unsigned char { Time, X, Y, Z, Extra };
   struct Column {
     ColumnKind kind;
-    unsigned char joint;   // jointIndex for X/Y/Z
-    std::uint16_t extra;   // index into extraValues_ for Extra
+    unsigned char joint;  // jointIndex for X/Y/Z
+    std::uint16_t extra;  // index into extraValues_ for Extra
   };
   std::vector<Column> columns_;
   std::vector<Joint> joints_;
@@ -145,6 +157,8 @@ class Msrc12Reader : public SkeletonReader {
   explicit Msrc12Reader(const std::string& path);
   Msrc12Reader(std::istream& in, const std::string& name);
   ~Msrc12Reader() override;
+
+  RecordingFormat format() const override { return RecordingFormat::Msrc12; }
 
   bool next(Skeleton& frame) override;
 
@@ -176,9 +190,10 @@ class PrecogReader : public SkeletonReader {
    * @throws UsageError if framePeriod is not a positive finite number
    */
   explicit PrecogReader(const std::string& path, double framePeriod = kDefaultFramePeriod);
-  PrecogReader(std::istream& in, const std::string& name,
-               double framePeriod = kDefaultFramePeriod);
+  PrecogReader(std::istream& in, const std::string& name, double framePeriod = kDefaultFramePeriod);
   ~PrecogReader() override;
+
+  RecordingFormat format() const override { return RecordingFormat::Precog; }
 
   bool next(Skeleton& frame) override;
 

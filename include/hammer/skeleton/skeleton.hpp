@@ -35,9 +35,24 @@ struct Vector3 {
   constexpr Vector3 operator-() const { return {-x, -y, -z}; }
   constexpr Vector3 operator*(double s) const { return {x * s, y * s, z * s}; }
   constexpr Vector3 operator/(double s) const { return {x / s, y / s, z / s}; }
-  Vector3& operator+=(const Vector3& o) { x += o.x; y += o.y; z += o.z; return *this; }
-  Vector3& operator-=(const Vector3& o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
-  Vector3& operator*=(double s) { x *= s; y *= s; z *= s; return *this; }
+  Vector3& operator+=(const Vector3& o) {
+    x += o.x;
+    y += o.y;
+    z += o.z;
+    return *this;
+  }
+  Vector3& operator-=(const Vector3& o) {
+    x -= o.x;
+    y -= o.y;
+    z -= o.z;
+    return *this;
+  }
+  Vector3& operator*=(double s) {
+    x *= s;
+    y *= s;
+    z *= s;
+    return *this;
+  }
 
   constexpr double dot(const Vector3& o) const { return x * o.x + y * o.y + z * o.z; }
   constexpr Vector3 cross(const Vector3& o) const {
