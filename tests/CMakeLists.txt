@@ -99,5 +99,13 @@ add_test(NAME package_consumer
     --build-generator ${CMAKE_GENERATOR}
     --build-options -DCMAKE_PREFIX_PATH=${hammer_stage} -DCMAKE_BUILD_TYPE=Release
     --test-command consumer)
+# The README's example, extracted from README.md and built as written.
+add_test(NAME readme_example
+  COMMAND ${CMAKE_CTEST_COMMAND}
+    --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/readme_example ${PROJECT_BINARY_DIR}/readme-example-build
+    --build-generator ${CMAKE_GENERATOR}
+    --build-options -DCMAKE_PREFIX_PATH=${hammer_stage} -DCMAKE_BUILD_TYPE=Release
+      -DHAMMER_README=${PROJECT_SOURCE_DIR}/README.md
+    --test-command readme_example)
 set_tests_properties(package_install PROPERTIES FIXTURES_SETUP hammer_package LABELS package)
-set_tests_properties(package_consumer PROPERTIES FIXTURES_REQUIRED hammer_package LABELS package)
+set_tests_properties(package_consumer readme_example PROPERTIES FIXTURES_REQUIRED hammer_package LABELS package)

@@ -1,5 +1,5 @@
-// The Core's per-step path allocates nothing in the steady state (DESIGN.md
-// §6), and models written with AspectKey handles and recycled buffers bring
+// The Core's per-step path allocates nothing in the steady state
+// (docs/design.md §6), and models written with AspectKey handles and recycled buffers bring
 // a whole step to zero heap allocations.
 //
 // This binary replaces the global operator new/delete with counting ones;
@@ -279,7 +279,7 @@ TEST_P(CoreAllocations, QueuedStepsAllocateNothing) {
 }
 
 // A model may keep the input it was given; the Core must then give the pair
-// a fresh view rather than rebind the kept one (DESIGN.md §2): exactly one
+// a fresh view rather than rebind the kept one (docs/design.md §2): exactly one
 // allocation (the new view) per keeping pair per step, and nothing more.
 TEST_P(CoreAllocations, KeptInputCostsOneViewPerStep) {
   Core::Ptr core = makeCore();

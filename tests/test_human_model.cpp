@@ -57,8 +57,7 @@ double macarenaScore(const std::array<double, 3>& actual, const std::array<doubl
   const double thresholds[3] = {c.options().otherThreshold, c.options().otherThreshold,
                                 c.options().elbowThreshold};
   for (int i = 0; i < 3; ++i) {
-    sum += 1 + MacarenaConfidence::reward(MacarenaConfidence::angleError(actual[i], predicted[i]),
-                                          thresholds[i]);
+    sum += MacarenaConfidence::reward(MacarenaConfidence::angleError(actual[i], predicted[i]), thresholds[i]);
   }
   return sum / 3;
 }
@@ -118,14 +117,13 @@ TEST(HumanModel, SegmentLengthsHoldInEveryPosture) {
     p.yaw = 0.002 * k;
     p.hipShift = -0.001 * k;
     const skeleton::Skeleton s = model.skeleton(p);
-    EXPECT_NEAR((s[Joint::LeftElbow].position - s[Joint::LeftShoulder].position).norm(),
-                b.upperArmLength, 1e-12);
-    EXPECT_NEAR((s[Joint::RightHand].position - s[Joint::RightElbow].position).norm(),
-                b.forearmLength, 1e-12);
+    EXPECT_NEAR((s[Joint::LeftElbow].position - s[Joint::LeftShoulder].position).norm(), b.upperArmLength,
+                1e-12);
+    EXPECT_NEAR((s[Joint::RightHand].position - s[Joint::RightElbow].position).norm(), b.forearmLength,
+                1e-12);
     EXPECT_NEAR((s[Joint::LeftShoulder].position - s[Joint::RightShoulder].position).norm(),
                 2 * b.shoulderHalfWidth, 1e-12);
-    EXPECT_NEAR((s[Joint::Head].position - s[Joint::ShoulderCenter].position).norm(),
-                b.neckLength, 1e-12);
+    EXPECT_NEAR((s[Joint::Head].position - s[Joint::ShoulderCenter].position).norm(), b.neckLength, 1e-12);
   }
 }
 
@@ -242,8 +240,7 @@ TEST(RecordingGenerator, HeldPosesMatchTheirLabelAndLabelsLeadTheMotion) {
   std::size_t held = 0, matching = 0, changes = 0, changesStillOld = 0;
   for (std::size_t i = 0; i < rec.frames.size(); ++i) {
     const GeneratedFrame& f = rec.frames[i];
-    const std::array<double, 3> a =
-        armAngles(skeleton::computeArmAngles(f.skeleton), Arm::Left);
+    const std::array<double, 3> a = armAngles(skeleton::computeArmAngles(f.skeleton), Arm::Left);
     // Held: the label has not changed for 0.4 s (longer than any transition).
     bool stable = i >= 12;
     for (std::size_t k = 1; stable && k <= 12; ++k) stable = rec.frames[i - k].truth.left == f.truth.left;

@@ -30,8 +30,8 @@ SimulatedArm::Ptr makeArm(const JointVector& initial = JointVector{{0, 0.2, 0, 0
 }
 
 // Runs a position move to the end, sampling the encoders every @p dt.
-std::vector<EncoderReading> sampleMove(SimulatedArm& arm, const JointVector& target,
-                                       double duration, double dt = 0.005) {
+std::vector<EncoderReading> sampleMove(SimulatedArm& arm, const JointVector& target, double duration,
+                                       double dt = 0.005) {
   std::vector<EncoderReading> r;
   arm.positionMove(target, duration);
   r.push_back(arm.encoders());
@@ -71,7 +71,7 @@ TEST(IcubKinematics, ZeroJointsHangTheArmAndLinkLengthsAreTheDhOnes) {
     const ArmPoints p = forwardKinematics(arm, {{0, 0, 0, 0}});
     const double side = arm == Arm::Left ? 1 : -1;
     EXPECT_NEAR(p.shoulder.y, side * 0.1101, 1e-3);  // 107.74 mm out, plus the torso offset
-    EXPECT_LT(p.elbow.z, p.shoulder.z - 0.14);      // hanging
+    EXPECT_LT(p.elbow.z, p.shoulder.z - 0.14);       // hanging
     EXPECT_LT(p.wrist.z, p.elbow.z - 0.13);
     for (const JointVector& q : {JointVector{{0, 0, 0, 0}}, JointVector{{-1.2, 0.8, 0.5, 1.5}},
                                  JointVector{{-0.3, 2.5, -0.4, 0.2}}}) {
@@ -123,11 +123,14 @@ TEST(IcubKinematics, PoseJointsAreWithinLimitsAndReproduceTheReferenceAngles) {
         const std::array<double, 3> ref = armAngles(referenceAngles(other, other), arm);
         double s = 0;
         for (int i = 0; i < 3; ++i) {
-          s += 1 + MacarenaConfidence::reward(MacarenaConfidence::angleError(ref[i], got[i]),
-                                              i == 2 ? conf.options().elbowThreshold
-                                                     : conf.options().otherThreshold);
+          s += MacarenaConfidence::reward(
+              MacarenaConfidence::angleError(ref[i], got[i]),
+              i == 2 ? conf.options().elbowThreshold : conf.options().otherThreshold);
         }
-        if (other == pose) own = s; else best = std::max(best, s);
+        if (other == pose)
+          own = s;
+        else
+          best = std::max(best, s);
       }
       EXPECT_GT(own, best);
     }
@@ -235,7 +238,7 @@ TEST(Interpreter, ExecutesInstructionsOnTheArmTheyName) {
   EXPECT_TRUE(in->waitMotionDone(Arm::Right, 5.0));
   EXPECT_EQ(in->encoders(Arm::Right).positions, p.targets);
   EXPECT_EQ(in->encoders(Arm::Left).positions, leftBefore.positions);  // untouched
-  EXPECT_EQ(in->encoders(Arm::Left).time, 0.0);  // each arm has its own clock
+  EXPECT_EQ(in->encoders(Arm::Left).time, 0.0);                        // each arm has its own clock
 
   VelocityInstruction v;
   v.arm = Arm::Left;

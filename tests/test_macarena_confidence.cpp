@@ -37,11 +37,12 @@ TEST(MacarenaConfidence, AngleErrorIsWrappedIntoZeroPi) {
 }
 
 TEST(MacarenaConfidence, RewardIsNegativeAndSaturatesAtTheThreshold) {
-  EXPECT_DOUBLE_EQ(MacarenaConfidence::reward(0.0, 0.6), 0.0);
-  EXPECT_DOUBLE_EQ(MacarenaConfidence::reward(0.3, 0.6), -0.5);
-  EXPECT_DOUBLE_EQ(MacarenaConfidence::reward(0.6, 0.6), -1.0);
-  EXPECT_DOUBLE_EQ(MacarenaConfidence::reward(2.0, 0.6), -1.0);
-  EXPECT_DOUBLE_EQ(MacarenaConfidence::reward(kPi / 4, kPi / 2), -0.5);
+  // The paper's sign: 1 for a perfect prediction, 0 at and beyond the threshold.
+  EXPECT_DOUBLE_EQ(MacarenaConfidence::reward(0.0, 0.6), 1.0);
+  EXPECT_DOUBLE_EQ(MacarenaConfidence::reward(0.3, 0.6), 0.5);
+  EXPECT_DOUBLE_EQ(MacarenaConfidence::reward(0.6, 0.6), 0.0);
+  EXPECT_DOUBLE_EQ(MacarenaConfidence::reward(2.0, 0.6), 0.0);
+  EXPECT_DOUBLE_EQ(MacarenaConfidence::reward(kPi / 4, kPi / 2), 0.5);
 }
 
 TEST(MacarenaConfidence, ThresholdsArePiOverTwoForElbowsAndPointSixOtherwise) {

@@ -43,7 +43,7 @@ double MacarenaConfidence::angleError(double actual, double predicted) {
 }
 
 double MacarenaConfidence::reward(double error, double threshold) {
-  return -std::min(error / threshold, 1.0);
+  return 1.0 - std::min(error / threshold, 1.0);
 }
 
 double MacarenaConfidence::threshold(const std::string& aspect) const {
@@ -74,8 +74,8 @@ double MacarenaConfidence::operator()(const std::string& /*pair*/, const State& 
     }
   }
   if (n == 0) return 0.0;
-  // Equation 3: the mean reward lies in [-1, 0]; shifted by one, dc is in [0, 1].
-  return 1.0 + sumReward / static_cast<double>(n);
+  // Equation 3: the mean reward; dividing by n keeps dc in [0, 1].
+  return sumReward / static_cast<double>(n);
 }
 
 ConfidenceFunction makeMacarenaConfidence(const ConfidenceOptions& options) {

@@ -6,19 +6,20 @@
  * For each aspect i the pair subscribes to (an arm angle, radians):
  *
  *     (1)  e_i  = | wrap(actual_i - predicted_i) |          in [0, pi]
- *     (2)  r_i  = -min(e_i / theta_i, 1)                     in [-1, 0]
- *     (3)  dc   = 1 + (1/n) * sum_i r_i                      in [0, 1]
+ *     (2)  r_i  = 1 - min(e_i / theta_i, 1)                  in [0, 1]
+ *     (3)  dc   = (1/n) * sum_i r_i                          in [0, 1]
  *     (4)  c_t  = c_{t-1} + dc
  *
  * theta_i is pi/2 for the elbow angles and 0.6 rad for the others.
  *
- * Reconciling "negative reward" with 0 <= dc <= 1: the reward of equation 2
- * is negative (0 for a perfect prediction, -1 at or beyond the threshold);
- * equation 3 averages it over the n aspects, which gives a value in [-1, 0],
- * and shifts it by one. The increment is therefore never negative: a pair
- * whose predictions are useless gains 0 per step, a perfect one gains 1, and
- * after k steps every confidence lies in [0, k]. Written as the mean of
- * (1 + r_i), it is the fraction of "threshold budget" left over per aspect.
+ * The reward of equation 2 has the paper's sign: 1 for a perfect
+ * prediction, falling linearly to 0 at the threshold and staying 0 beyond
+ * it. Equation 3 divides the sum over the n subscribed aspects by n: that
+ * normalisation is what makes the paper's "0 <= dc <= 1" hold whatever the
+ * number of aspects a pair subscribes to (without it a pair of three aspects
+ * could gain up to 3 per step). A pair whose predictions are useless gains 0
+ * per step, a perfect one gains 1, and after k steps every confidence lies in
+ * [0, k]: dc is the fraction of "threshold budget" left over per aspect.
  */
 
 #include <hammer/aspect_key.hpp>

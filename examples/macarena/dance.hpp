@@ -82,7 +82,9 @@ struct FsmOptions {
   /**
    * Consecutive decisions that are neither the current figure nor the next
    * one that the FSM tolerates (a misrecognised interval, a transition)
-   * before it gives the performance up. 0 makes every deviation fatal.
+   * before it gives the performance up. An extension of the paper, whose FSM
+   * accepts only valid transitions: 0 is the paper's strict machine (every
+   * deviation is fatal); the default of 1 tolerates one stray decision.
    */
   std::size_t tolerance = 1;
 };
