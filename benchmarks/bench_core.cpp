@@ -63,7 +63,7 @@ struct CoreFixture {
   std::vector<boost::shared_ptr<BenchForward>> forwards;
   std::size_t pairs = 0;
   std::size_t t = 0;
-  std::string error;  // why the Core does not match the floor, if it does not
+  std::string error;               // why the Core does not match the floor, if it does not
   double allocationsPerStep = -1;  // measured on the first run
 };
 
@@ -119,8 +119,8 @@ CoreFixture& coreFixture(Kernel kernel, bool hierarchy, bool flat, Api api, std:
   return fixture;
 }
 
-void runCore(benchmark::State& state, Kernel kernel, bool hierarchy, bool flat, Api api,
-             std::size_t n, std::size_t threads) {
+void runCore(benchmark::State& state, Kernel kernel, bool hierarchy, bool flat, Api api, std::size_t n,
+             std::size_t threads) {
   CoreFixture& fixture = coreFixture(kernel, hierarchy, flat, api, n, threads);
   if (!fixture.error.empty()) {
     state.SkipWithError(fixture.error.c_str());
@@ -226,8 +226,8 @@ void tbbStep(tbb::task_arena& arena, Floor& floor, std::size_t t) {
 }
 #endif
 
-void runFloor(benchmark::State& state, Kernel kernel, bool hierarchy, FloorKind kind,
-              std::size_t n, std::size_t threads) {
+void runFloor(benchmark::State& state, Kernel kernel, bool hierarchy, FloorKind kind, std::size_t n,
+              std::size_t threads) {
   const Trajectory& input = data();
   Floor floor(n, kernel, hierarchy);
   std::unique_ptr<PoolFloor> pool;
@@ -340,19 +340,19 @@ double ratio(double a, double b) { return a < 0 || b <= 0 ? -1 : a / b; }
 
 void printTables(const TableReporter& r) {
   std::printf("\n### tiny, 1 thread (ratio = Core step / floor step)\n\n");
-  std::printf("| N | floor ns/step | floor ns/pair | key ns/step | key ns/pair | key ratio | "
-              "string ns/step | string ratio | key allocs/step | string allocs/step |\n");
+  std::printf(
+      "| N | floor ns/step | floor ns/pair | key ns/step | key ns/pair | key ratio | "
+      "string ns/step | string ratio | key allocs/step | string allocs/step |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (std::size_t n : kSizes) {
     const double floor = ns(r, name("tiny", "floor", n));
     const double key = ns(r, name("tiny", "key", n, 1));
     const double str = ns(r, name("tiny", "string", n, 1));
     const double dn = static_cast<double>(n);
-    std::printf("| %zu | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", n,
-                cell(floor, "%.0f").c_str(), cell(ratio(floor, dn), "%.1f").c_str(),
-                cell(key, "%.0f").c_str(), cell(ratio(key, dn), "%.1f").c_str(),
-                cell(ratio(key, floor), "%.2f").c_str(), cell(str, "%.0f").c_str(),
-                cell(ratio(str, floor), "%.2f").c_str(),
+    std::printf("| %zu | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", n, cell(floor, "%.0f").c_str(),
+                cell(ratio(floor, dn), "%.1f").c_str(), cell(key, "%.0f").c_str(),
+                cell(ratio(key, dn), "%.1f").c_str(), cell(ratio(key, floor), "%.2f").c_str(),
+                cell(str, "%.0f").c_str(), cell(ratio(str, floor), "%.2f").c_str(),
                 cell(allocs(r, name("tiny", "key", n, 1)), "%.1f").c_str(),
                 cell(allocs(r, name("tiny", "string", n, 1)), "%.1f").c_str());
   }
@@ -362,8 +362,9 @@ void printTables(const TableReporter& r) {
     const double unit = heavy ? 1e3 : 1.0;
     const char* u = heavy ? "µs" : "ns";
     std::printf("\n### %s, 1 and 2 threads (times per step in %s)\n\n", workload, u);
-    std::printf("| N | floor | floor_pool t2 | floor_tbb t2 | core t1 | ratio t1 | core t2 | ratio t2 | "
-                "speedup 1→2 | core t2 / tbb t2 | pool t2 / tbb t2 | allocs/step t2 |\n");
+    std::printf(
+        "| N | floor | floor_pool t2 | floor_tbb t2 | core t1 | ratio t1 | core t2 | ratio t2 | "
+        "speedup 1→2 | core t2 / tbb t2 | pool t2 / tbb t2 | allocs/step t2 |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (std::size_t n : kSizes) {
       const double floor = ns(r, name(workload, "floor", n));
@@ -385,10 +386,13 @@ void printTables(const TableReporter& r) {
     const bool heavy = std::string(workload) == "hier_heavy";
     const double unit = heavy ? 1e3 : 1.0;
     const char* u = heavy ? "µs" : "ns";
-    std::printf("\n### %s: N + N/10 pairs in 2 levels (times per step in %s; flat = same pairs, "
-                "no dependencies)\n\n", workload, u);
-    std::printf("| N | floor | core t1 | ratio t1 | core t2 | ratio t2 | speedup 1→2 | flat t1 | "
-                "flat t2 | hier/flat t1 | hier/flat t2 |\n");
+    std::printf(
+        "\n### %s: N + N/10 pairs in 2 levels (times per step in %s; flat = same pairs, "
+        "no dependencies)\n\n",
+        workload, u);
+    std::printf(
+        "| N | floor | core t1 | ratio t1 | core t2 | ratio t2 | speedup 1→2 | flat t1 | "
+        "flat t2 | hier/flat t1 | hier/flat t2 |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (std::size_t n : kSizes) {
       const double floor = ns(r, name(workload, "floor", n));
@@ -423,10 +427,9 @@ void registerAll() {
               ->Unit(unit);
         };
         auto coreRun = [=](Api api, bool flat, const char* variant, std::size_t threads) {
-          benchmark::RegisterBenchmark(name(workload, variant, n, threads).c_str(),
-                                       [=](benchmark::State& s) {
-                                         runCore(s, kernel, hierarchy, flat, api, n, threads);
-                                       })
+          benchmark::RegisterBenchmark(
+              name(workload, variant, n, threads).c_str(),
+              [=](benchmark::State& s) { runCore(s, kernel, hierarchy, flat, api, n, threads); })
               ->UseRealTime()
               ->Unit(unit);
         };

@@ -90,8 +90,8 @@ void afterGap(benchmark::State& state, std::size_t n, std::size_t threads) {
   }
   std::sort(samples.begin(), samples.end());
   auto percentile = [&samples](double p) {
-    const std::size_t index = std::min(samples.size() - 1,
-                                       static_cast<std::size_t>(p * static_cast<double>(samples.size())));
+    const std::size_t index =
+        std::min(samples.size() - 1, static_cast<std::size_t>(p * static_cast<double>(samples.size())));
     return samples[index];
   };
   state.counters["p50_us"] = percentile(0.50);

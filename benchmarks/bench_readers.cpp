@@ -15,8 +15,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include <cstdlib>
 #include <dirent.h>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <sstream>

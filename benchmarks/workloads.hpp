@@ -46,11 +46,11 @@
 namespace HAMMER {
 namespace bench {
 
-constexpr std::size_t kAspects = 12;     // angle aspects in every State
-constexpr std::size_t kSubscribed = 6;   // aspects each pair subscribes to
-constexpr std::size_t kSteps = 64;       // distinct input States, cycled
-constexpr std::size_t kFanIn = 10;       // low-level pairs per high-level pair
-constexpr std::size_t kFkPoints = 160;   // forward-kinematics points (heavy)
+constexpr std::size_t kAspects = 12;    // angle aspects in every State
+constexpr std::size_t kSubscribed = 6;  // aspects each pair subscribes to
+constexpr std::size_t kSteps = 64;      // distinct input States, cycled
+constexpr std::size_t kFanIn = 10;      // low-level pairs per high-level pair
+constexpr std::size_t kFkPoints = 160;  // forward-kinematics points (heavy)
 constexpr double kGain = 0.8;
 constexpr double kTheta = 0.5;
 constexpr double kTwoPi = 6.283185307179586;
@@ -76,9 +76,7 @@ inline double angleScore(double actual, double predicted) {
 }
 
 /** The high-level pairs' gain from the confidences they depend on (sum in map order). */
-inline double dependencyWeight(double confidenceSum) {
-  return 1.0 / (1.0 + std::fabs(confidenceSum) * 1e-3);
-}
+inline double dependencyWeight(double confidenceSum) { return 1.0 / (1.0 + std::fabs(confidenceSum) * 1e-3); }
 
 /** sin and cos of @p x by range reduction to [-pi, pi] and fixed polynomials (branch-free). */
 inline void sinCos(double x, double& s, double& c) {
@@ -87,12 +85,20 @@ inline void sinCos(double x, double& s, double& c) {
   const double y = x - turns * kTwoPi;
   const double y2 = y * y;
   // Taylor series to degree 17 / 16: |error| < 1e-6 on [-pi, pi].
-  s = y * (1.0 + y2 * (-1.0 / 6 + y2 * (1.0 / 120 + y2 * (-1.0 / 5040 + y2 * (1.0 / 362880 +
-      y2 * (-1.0 / 39916800 + y2 * (1.0 / 6227020800.0 + y2 * (-1.0 / 1307674368000.0 +
-      y2 * (1.0 / 355687428096000.0)))))))));
-  c = 1.0 + y2 * (-0.5 + y2 * (1.0 / 24 + y2 * (-1.0 / 720 + y2 * (1.0 / 40320 +
-      y2 * (-1.0 / 3628800 + y2 * (1.0 / 479001600.0 + y2 * (-1.0 / 87178291200.0 +
-      y2 * (1.0 / 20922789888000.0))))))));
+  s = y * (1.0 + y2 * (-1.0 / 6 +
+                       y2 * (1.0 / 120 + y2 * (-1.0 / 5040 +
+                                               y2 * (1.0 / 362880 +
+                                                     y2 * (-1.0 / 39916800 +
+                                                           y2 * (1.0 / 6227020800.0 +
+                                                                 y2 * (-1.0 / 1307674368000.0 +
+                                                                       y2 * (1.0 / 355687428096000.0)))))))));
+  c = 1.0 +
+      y2 * (-0.5 +
+            y2 * (1.0 / 24 + y2 * (-1.0 / 720 +
+                                   y2 * (1.0 / 40320 + y2 * (-1.0 / 3628800 +
+                                                             y2 * (1.0 / 479001600.0 +
+                                                                   y2 * (-1.0 / 87178291200.0 +
+                                                                         y2 * (1.0 / 20922789888000.0))))))));
 }
 
 /**
@@ -282,13 +288,12 @@ class BenchForward : public ForwardModel {
 
  protected:
   State::KPtr execute(const Signals::KPtr& signals) override {
-    State::Ptr prediction =
-        api_ == Api::String ? State::make() : ForwardModel::recycledState(buffer_);
+    State::Ptr prediction = api_ == Api::String ? State::make() : ForwardModel::recycledState(buffer_);
     double from[kSubscribed];
     double to[kSubscribed];
     for (std::size_t k = 0; k < kSubscribed; ++k) {
-      const JointCommand& command = api_ == Api::String ? signals->get<JointCommand>(names_[k])
-                                                        : signals->get<JointCommand>(keys_[k]);
+      const JointCommand& command =
+          api_ == Api::String ? signals->get<JointCommand>(names_[k]) : signals->get<JointCommand>(keys_[k]);
       from[k] = command.position;
       to[k] = command.position + kGain * command.velocity;
       if (api_ == Api::String) {
@@ -341,9 +346,8 @@ struct BenchConfidence {
 inline std::size_t pairCount(std::size_t n, bool hierarchy) { return hierarchy ? n + n / kFanIn : n; }
 
 /** Registers the workload's pairs; returns the forward models (index = pair). */
-inline std::vector<boost::shared_ptr<BenchForward>> registerWorkload(Core& core, std::size_t n,
-                                                                    Kernel kernel, bool hierarchy,
-                                                                    Api api) {
+inline std::vector<boost::shared_ptr<BenchForward>> registerWorkload(Core& core, std::size_t n, Kernel kernel,
+                                                                     bool hierarchy, Api api) {
   std::vector<boost::shared_ptr<BenchForward>> forwards;
   for (std::size_t p = 0; p < pairCount(n, hierarchy); ++p) {
     StringVector dependencies;
@@ -369,8 +373,13 @@ inline std::vector<boost::shared_ptr<BenchForward>> registerWorkload(Core& core,
 class Floor {
  public:
   Floor(std::size_t n, Kernel kernel, bool hierarchy)
-      : n_(n), pairs_(pairCount(n, hierarchy)), kernel_(kernel),
-        aspects_(pairs_), predicted_(pairs_), confidence_(pairs_, 0.0), reach_(pairs_, 0.0) {
+      : n_(n),
+        pairs_(pairCount(n, hierarchy)),
+        kernel_(kernel),
+        aspects_(pairs_),
+        predicted_(pairs_),
+        confidence_(pairs_, 0.0),
+        reach_(pairs_, 0.0) {
     for (std::size_t p = 0; p < pairs_; ++p) aspects_[p] = aspectsOf(p);
   }
 

@@ -22,3 +22,5 @@ HAMMER_BUILD_PACKAGES=(g++ cmake ninja-build libboost-dev libboost-thread-dev li
   libbenchmark-dev)
 # What the sanitizer and fuzzing stages need in addition.
 HAMMER_CHECK_PACKAGES=(clang libclang-rt-14-dev)
+# What the lint stage needs (scripts/lint.sh).
+HAMMER_LINT_PACKAGES=(clang-format clang-tidy git)

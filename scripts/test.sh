@@ -5,17 +5,23 @@
 #
 #   scripts/test.sh              everything
 #   HAMMER_STAGES="unit" scripts/test.sh     only some stages:
-#                                unit sanitize fuzz bench eval
+#                                lint unit sanitize fuzz bench eval
 #   HAMMER_DATA_DIR=<dir>        the real recordings (default ../shared/data)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$root/scripts/deps.sh"
-stages="${HAMMER_STAGES:-sanitize fuzz bench eval unit}"
+stages="${HAMMER_STAGES:-lint sanitize fuzz bench eval unit}"
 has_stage() { [[ " $stages " == *" $1 "* ]]; }
 
 packages=("${HAMMER_BUILD_PACKAGES[@]}")
 if has_stage sanitize || has_stage fuzz; then packages+=("${HAMMER_CHECK_PACKAGES[@]}"); fi
+if has_stage lint; then packages+=("${HAMMER_LINT_PACKAGES[@]}"); fi
 hammer_ensure_packages "${packages[@]}"
+
+if has_stage lint; then
+  echo "== lint (clang-format, clang-tidy; any finding fails)"
+  bash "$root/scripts/lint.sh"
+fi
 
 jobs="$(nproc)"
 build="$root/build"

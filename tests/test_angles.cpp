@@ -143,9 +143,8 @@ TEST(ArmAngles, HandToHead) {
 }
 
 TEST(ArmAngles, RightArmIsTheMirrorOfTheLeft) {
-  const Vector3 poses[][2] = {{{-1, 0, 0}, {0, 1, 0}},
-                              {{-1, -1, -0.5}, {0.3, 0.2, -1}},
-                              {{0.2, 1, 0.1}, {-1, 0.1, 0.2}}};
+  const Vector3 poses[][2] = {
+      {{-1, 0, 0}, {0, 1, 0}}, {{-1, -1, -0.5}, {0.3, 0.2, -1}}, {{0.2, 1, 0.1}, {-1, 0.1, 0.2}}};
   for (const auto& pose : poses) {
     Skeleton s = standing();
     placeLeftArm(s, pose[0], pose[1]);
@@ -158,9 +157,8 @@ TEST(ArmAngles, RightArmIsTheMirrorOfTheLeft) {
 }
 
 TEST(ArmAngles, SameAnglesFromNiteAndKinectSdkLayouts) {
-  const Vector3 poses[][2] = {{{0, -1, 0}, {0, -1, 0}},
-                              {{-1, 0, 0}, {0, 1, 0}},
-                              {{-0.4, 0.3, -1}, {0.5, 0.5, -0.2}}};
+  const Vector3 poses[][2] = {
+      {{0, -1, 0}, {0, -1, 0}}, {{-1, 0, 0}, {0, 1, 0}}, {{-0.4, 0.3, -1}, {0.5, 0.5, -0.2}}};
   for (const auto& pose : poses) {
     Skeleton sdk = standing();
     placeLeftArm(sdk, pose[0], pose[1]);
@@ -182,12 +180,11 @@ TEST(ArmAngles, Fallbacks) {
   // shoulder_center -> hip_center, then -> spine, for a missing hip (hips are
   // straight below the shoulders, so the trunk direction is the same).
   expectSame(computeArmAngles(withoutJoints(s, {Joint::LeftHip, Joint::RightHip})), full);
-  expectSame(computeArmAngles(withoutJoints(s, {Joint::LeftHip, Joint::RightHip, Joint::HipCenter})),
-             full);
+  expectSame(computeArmAngles(withoutJoints(s, {Joint::LeftHip, Joint::RightHip, Joint::HipCenter})), full);
   // Head above the shoulder centre: head -> shoulder_center as the trunk.
-  expectSame(computeArmAngles(withoutJoints(
-                 s, {Joint::LeftHip, Joint::RightHip, Joint::HipCenter, Joint::Spine})),
-             full);
+  expectSame(
+      computeArmAngles(withoutJoints(s, {Joint::LeftHip, Joint::RightHip, Joint::HipCenter, Joint::Spine})),
+      full);
 }
 
 TEST(ArmAngles, RealisticNarrowHipsGiveSmallArmHipWhenHanging) {
@@ -224,9 +221,8 @@ TEST(ArmAngles, ErrorsNameTheJoint) {
 }
 
 TEST(ArmAngleState, AspectNamesKeysAndValues) {
-  EXPECT_EQ(armAngleAspects(),
-            (StringVector{"left_arm_shoulder", "left_arm_hip", "left_elbow", "right_arm_shoulder",
-                          "right_arm_hip", "right_elbow"}));
+  EXPECT_EQ(armAngleAspects(), (StringVector{"left_arm_shoulder", "left_arm_hip", "left_elbow",
+                                             "right_arm_shoulder", "right_arm_hip", "right_elbow"}));
   EXPECT_EQ(leftArmShoulderKey().name(), "left_arm_shoulder");
   EXPECT_EQ(leftArmHipKey().name(), "left_arm_hip");
   EXPECT_EQ(leftElbowKey().name(), "left_elbow");

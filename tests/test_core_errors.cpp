@@ -106,13 +106,14 @@ TEST_P(CoreErrors, FirstErrorIsLowestStepThenRegistrationOrder) {
 
 TEST_P(CoreErrors, MissingPredictedAspectNamesPairAndAspect) {
   Core core(options());
-  core.registerPair(SimpleInverseModel::make("lazy", StringVector{"a0", "a1"},
-                                             [](const State::KPtr&, const State::KPtr&) { return Signals::make(); }),
-                    SimpleForwardModel::make("lazy", [](const Signals::KPtr&) {
-                      State::Ptr p = State::make();
-                      p->put<double>("a0", 0.0);
-                      return p;
-                    }));
+  core.registerPair(
+      SimpleInverseModel::make("lazy", StringVector{"a0", "a1"},
+                               [](const State::KPtr&, const State::KPtr&) { return Signals::make(); }),
+      SimpleForwardModel::make("lazy", [](const Signals::KPtr&) {
+        State::Ptr p = State::make();
+        p->put<double>("a0", 0.0);
+        return p;
+      }));
   core.setConfidenceFunction(absoluteErrorConfidence);
   try {
     core.step(makeState(0));
@@ -175,11 +176,11 @@ TEST_P(CoreErrors, NonFiniteDeltaLeavesConfidenceUnchanged) {
 TEST_P(CoreErrors, ThrowingConfidenceFunctionAndForwardModel) {
   Core core(options());
   registerTinyPair(core, tinySpec(0));
-  core.registerPair(SimpleInverseModel::make("fwd_fails", StringVector{},
-                                             [](const State::KPtr&, const State::KPtr&) { return Signals::make(); }),
-                    SimpleForwardModel::make("fwd_fails", [](const Signals::KPtr&) -> State::KPtr {
-                      throw std::logic_error("no kinematics");
-                    }));
+  core.registerPair(
+      SimpleInverseModel::make("fwd_fails", StringVector{},
+                               [](const State::KPtr&, const State::KPtr&) { return Signals::make(); }),
+      SimpleForwardModel::make(
+          "fwd_fails", [](const Signals::KPtr&) -> State::KPtr { throw std::logic_error("no kinematics"); }));
   core.setConfidenceFunction([](const std::string& pair, const State&, const State&) -> double {
     if (pair == "pair0") throw std::runtime_error("bad compare");
     return 0.0;

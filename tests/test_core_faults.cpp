@@ -67,8 +67,8 @@ struct FaultyPair {
   Fault fault;
   std::uint64_t period;  // a fault at step t when mix(seed + t) % period == 0
   std::uint64_t seed;
-  std::string aspect;    // the aspect it subscribes to besides "step"
-  std::size_t order = 0; // registration position among all pairs
+  std::string aspect;     // the aspect it subscribes to besides "step"
+  std::size_t order = 0;  // registration position among all pairs
 
   bool scheduled(std::uint64_t step) const {
     return period == 1 || mix(seed * 0x100000001b3ull + step) % period == 0;
@@ -144,8 +144,8 @@ void registerFaulty(Core& core, const FaultyPair& spec) {
         signals->put<double>(aspect, current->get<double>(aspect));
         return signals;
       });
-  ForwardModel::Ptr forward = SimpleForwardModel::make(
-      pair.name, [pair, aspect](const Signals::KPtr& signals) -> State::KPtr {
+  ForwardModel::Ptr forward =
+      SimpleForwardModel::make(pair.name, [pair, aspect](const Signals::KPtr& signals) -> State::KPtr {
         const std::uint64_t step = signals->get<std::uint64_t>("step");
         if (pair.fault == Fault::ForwardThrows && pair.scheduled(step))
           throw std::logic_error("forward fault");
@@ -251,7 +251,8 @@ struct Rig {
     }
   }
 
-  std::vector<ExpectedError> expectedErrors(std::uint64_t steps, std::vector<double>* faultyConfidence) const {
+  std::vector<ExpectedError> expectedErrors(std::uint64_t steps,
+                                            std::vector<double>* faultyConfidence) const {
     std::vector<std::vector<ExpectedError>> perPair(faulty.size());
     for (std::size_t f = 0; f < faulty.size(); ++f)
       faultyConfidence->push_back(simulate(faulty[f], 0, steps, &perPair[f]));
@@ -406,11 +407,12 @@ TEST_P(CoreFaults, ManyStepsWithFaultyPairsAmongHealthyOnes) {
 
   std::size_t byStage[6] = {0, 0, 0, 0, 0, 0};
   for (const ExpectedError& e : expected) ++byStage[static_cast<int>(e.stage)];
-  std::printf("faults: threads=%zu steps=%llu pairs=%zu faulty=%zu injected=%zu (input %zu, inverse %zu, "
-              "forward %zu, prediction %zu, confidence %zu of which non-finite %zu) reported=%zu\n",
-              GetParam(), static_cast<unsigned long long>(steps), rig.names.size(), rig.faulty.size(),
-              expected.size(), byStage[0], byStage[1], byStage[2], byStage[3], byStage[4], log.nonFinite,
-              log.errors.size());
+  std::printf(
+      "faults: threads=%zu steps=%llu pairs=%zu faulty=%zu injected=%zu (input %zu, inverse %zu, "
+      "forward %zu, prediction %zu, confidence %zu of which non-finite %zu) reported=%zu\n",
+      GetParam(), static_cast<unsigned long long>(steps), rig.names.size(), rig.faulty.size(),
+      expected.size(), byStage[0], byStage[1], byStage[2], byStage[3], byStage[4], log.nonFinite,
+      log.errors.size());
 
   // The Core processes new steps afterwards, and the healthy pairs go on as in
   // an uninterrupted fault-free run.
@@ -493,9 +495,8 @@ struct ScriptedPair {
                         p->put<double>("x", s->get<double>("x"));
                         return p;
                       }));
-    core.setConfidenceFunction([this](const std::string&, const State&, const State&) {
-      return deltas.at(calls++);
-    });
+    core.setConfidenceFunction(
+        [this](const std::string&, const State&, const State&) { return deltas.at(calls++); });
   }
 };
 
@@ -576,15 +577,14 @@ TEST(CoreNonFinite, OverflowingSumLeavesConfidenceUnchangedAndIsReported) {
 // A PredictionError reaches wait() and the handler as a PredictionError naming the aspect.
 TEST(CoreFaultTypes, PredictionErrorKeepsItsType) {
   Core core;
-  core.registerPair(SimpleInverseModel::make("p", StringVector{"x", "y"},
-                                             [](const State::KPtr&, const State::KPtr&) {
-                                               return Signals::make();
-                                             }),
-                    SimpleForwardModel::make("p", [](const Signals::KPtr&) {
-                      State::Ptr p = State::make();
-                      p->put<double>("x", 0.0);
-                      return p;
-                    }));
+  core.registerPair(
+      SimpleInverseModel::make("p", StringVector{"x", "y"},
+                               [](const State::KPtr&, const State::KPtr&) { return Signals::make(); }),
+      SimpleForwardModel::make("p", [](const Signals::KPtr&) {
+        State::Ptr p = State::make();
+        p->put<double>("x", 0.0);
+        return p;
+      }));
   core.setConfidenceFunction([](const std::string&, const State&, const State&) { return 1.0; });
   std::string handlerAspect;
   core.setErrorHandler([&](const ModelError& error) {
@@ -606,11 +606,10 @@ TEST(CoreFaultTypes, PredictionErrorKeepsItsType) {
 // A pair that throws something that is not a std::exception is still reported.
 TEST(CoreFaultTypes, NonStandardExceptionIsWrapped) {
   Core core;
-  core.registerPair(SimpleInverseModel::make("p", StringVector{"x"},
-                                             [](const State::KPtr&, const State::KPtr&) -> Signals::KPtr {
-                                               throw 7;
-                                             }),
-                    SimpleForwardModel::make("p", [](const Signals::KPtr&) { return State::make(); }));
+  core.registerPair(
+      SimpleInverseModel::make("p", StringVector{"x"},
+                               [](const State::KPtr&, const State::KPtr&) -> Signals::KPtr { throw 7; }),
+      SimpleForwardModel::make("p", [](const Signals::KPtr&) { return State::make(); }));
   core.setConfidenceFunction([](const std::string&, const State&, const State&) { return 1.0; });
   try {
     core.step(xState(0));
@@ -690,12 +689,13 @@ TEST(CoreFaultTypes, DestructorWithQueuedFailingSteps) {
     options.threads = 2;
     options.queueCapacity = 16;
     Core core(options);
-    core.registerPair(SimpleInverseModel::make("p", StringVector{"x"},
-                                               [&runs](const State::KPtr&, const State::KPtr&) -> Signals::KPtr {
-                                                 ++runs;
-                                                 throw std::runtime_error("fails");
-                                               }),
-                      SimpleForwardModel::make("p", [](const Signals::KPtr&) { return State::make(); }));
+    core.registerPair(
+        SimpleInverseModel::make("p", StringVector{"x"},
+                                 [&runs](const State::KPtr&, const State::KPtr&) -> Signals::KPtr {
+                                   ++runs;
+                                   throw std::runtime_error("fails");
+                                 }),
+        SimpleForwardModel::make("p", [](const Signals::KPtr&) { return State::make(); }));
     core.setConfidenceFunction([](const std::string&, const State&, const State&) { return 1.0; });
     for (int t = 0; t < 40; ++t) core.update(xState(t));
   }
@@ -706,18 +706,19 @@ TEST(CoreFaultTypes, DestructorWithQueuedFailingSteps) {
 TEST(CoreFaultTypes, ReentrantCallFromAModelIsReported) {
   Core core;
   Core* self = &core;
-  core.registerPair(SimpleInverseModel::make("p", StringVector{"x"},
-                                             [self](const State::KPtr& c, const State::KPtr&) -> Signals::KPtr {
-                                               self->wait();
-                                               Signals::Ptr s = Signals::make();
-                                               s->put<double>("x", c->get<double>("x"));
-                                               return s;
-                                             }),
-                    SimpleForwardModel::make("p", [](const Signals::KPtr& s) {
-                      State::Ptr p = State::make();
-                      p->put<double>("x", s->get<double>("x"));
-                      return p;
-                    }));
+  core.registerPair(
+      SimpleInverseModel::make("p", StringVector{"x"},
+                               [self](const State::KPtr& c, const State::KPtr&) -> Signals::KPtr {
+                                 self->wait();
+                                 Signals::Ptr s = Signals::make();
+                                 s->put<double>("x", c->get<double>("x"));
+                                 return s;
+                               }),
+      SimpleForwardModel::make("p", [](const Signals::KPtr& s) {
+        State::Ptr p = State::make();
+        p->put<double>("x", s->get<double>("x"));
+        return p;
+      }));
   core.setConfidenceFunction([](const std::string&, const State&, const State&) { return 1.0; });
   try {
     core.step(xState(0));

@@ -21,21 +21,21 @@ struct Seen {
   std::map<std::string, std::vector<int>> order;  // finishing position within the step
 };
 
-void registerDependent(Core& core, const std::string& name, const StringVector& dependencies,
-                       Seen& seen, std::atomic<int>& clock) {
+void registerDependent(Core& core, const std::string& name, const StringVector& dependencies, Seen& seen,
+                       std::atomic<int>& clock) {
   core.registerPair(
-      SimpleInverseModel::make(name, StringVector{"a0"}, dependencies,
-                               [&seen, &clock, name](const State::KPtr& current, const State::KPtr&,
-                                                     const ConfidenceMap& deps) {
-                                 {
-                                   std::lock_guard<std::mutex> lock(seen.mutex);
-                                   seen.byPair[name].push_back(deps);
-                                   seen.order[name].push_back(clock++);
-                                 }
-                                 Signals::Ptr s = Signals::make();
-                                 s->put<double>("a0", current->get<double>("a0"));
-                                 return s;
-                               }),
+      SimpleInverseModel::make(
+          name, StringVector{"a0"}, dependencies,
+          [&seen, &clock, name](const State::KPtr& current, const State::KPtr&, const ConfidenceMap& deps) {
+            {
+              std::lock_guard<std::mutex> lock(seen.mutex);
+              seen.byPair[name].push_back(deps);
+              seen.order[name].push_back(clock++);
+            }
+            Signals::Ptr s = Signals::make();
+            s->put<double>("a0", current->get<double>("a0"));
+            return s;
+          }),
       SimpleForwardModel::make(name, [](const Signals::KPtr& s) {
         State::Ptr p = State::make();
         p->put<double>("a0", s->get<double>("a0"));

@@ -45,21 +45,20 @@ void registerSlowPairs(Core& core, std::size_t pairs, std::chrono::microseconds 
   for (std::size_t k = 0; k < pairs; ++k) {
     const std::string name = "slow" + std::to_string(k);
     std::function<void(std::uint64_t)> h = k == 0 ? hook : std::function<void(std::uint64_t)>();
-    core.registerPair(
-        SimpleInverseModel::make(name, StringVector{"index"},
-                                 [work, h](const State::KPtr& c, const State::KPtr&) {
-                                   const std::uint64_t index = c->get<std::uint64_t>("index");
-                                   if (h) h(index);
-                                   spinFor(work);
-                                   Signals::Ptr s = Signals::make();
-                                   s->put<std::uint64_t>("index", index);
-                                   return s;
-                                 }),
-        SimpleForwardModel::make(name, [](const Signals::KPtr& s) {
-          State::Ptr p = State::make();
-          p->put<std::uint64_t>("index", s->get<std::uint64_t>("index") + 1);
-          return p;
-        }));
+    core.registerPair(SimpleInverseModel::make(name, StringVector{"index"},
+                                               [work, h](const State::KPtr& c, const State::KPtr&) {
+                                                 const std::uint64_t index = c->get<std::uint64_t>("index");
+                                                 if (h) h(index);
+                                                 spinFor(work);
+                                                 Signals::Ptr s = Signals::make();
+                                                 s->put<std::uint64_t>("index", index);
+                                                 return s;
+                                               }),
+                      SimpleForwardModel::make(name, [](const Signals::KPtr& s) {
+                        State::Ptr p = State::make();
+                        p->put<std::uint64_t>("index", s->get<std::uint64_t>("index") + 1);
+                        return p;
+                      }));
   }
   core.setConfidenceFunction([](const std::string&, const State&, const State&) { return 1.0; });
 }

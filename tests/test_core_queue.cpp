@@ -47,7 +47,7 @@ TEST(CoreQueue, UpdateQueuesAndReturns) {
   gate.open = opener.get_future().share();
   registerGated(core, gate);
   core.update(State::make());
-  gate.entered.get_future().wait();  // the driver runs step 0 and is held inside it
+  gate.entered.get_future().wait();                        // the driver runs step 0 and is held inside it
   for (int i = 0; i < 5; ++i) core.update(State::make());  // returns at once: queued
   EXPECT_EQ(core.pending(), 6u);
   EXPECT_EQ(core.completedSteps(), 0u);

@@ -185,13 +185,15 @@ TEST(BadInputs, AllUntrackedRecordingsAreSkippedAndCounted) {
     EXPECT_EQ(reader.skippedFrames(), 2u);
   }
   {
-    std::istringstream in(msrcZeroLine(0) + "\r\n" + msrcZeroLine(33333) + "\r\n" + msrcZeroLine(66667) + "\r\n");
+    std::istringstream in(msrcZeroLine(0) + "\r\n" + msrcZeroLine(33333) + "\r\n" + msrcZeroLine(66667) +
+                          "\r\n");
     HAMMER::skeleton::Msrc12Reader reader(in, "zeros.csv");
     EXPECT_FALSE(reader.next(frame));
     EXPECT_EQ(reader.skippedFrames(), 3u);
   }
   {
-    std::istringstream in("time,head_x,head_y,head_z,left_hand_x,left_hand_y,left_hand_z\n0,,,,,,\n1,,,,,,\n");
+    std::istringstream in(
+        "time,head_x,head_y,head_z,left_hand_x,left_hand_y,left_hand_z\n0,,,,,,\n1,,,,,,\n");
     HAMMER::skeleton::CsvSkeletonReader reader(in, "untracked.csv");
     EXPECT_FALSE(reader.next(frame));
     EXPECT_EQ(reader.skippedFrames(), 2u);

@@ -50,8 +50,7 @@ TEST_P(IcubMacarena, RecognisesThePosesAndCountsThePerformances) {
   for (std::size_t i = 1; i < r.detections.size(); ++i) {
     EXPECT_GT(r.detections[i].firstFrame, r.detections[i - 1].lastFrame);
   }
-  EXPECT_NE(text.find("Macarena performances detected: 3 (the recording contains 3)"),
-            std::string::npos);
+  EXPECT_NE(text.find("Macarena performances detected: 3 (the recording contains 3)"), std::string::npos);
 }
 
 TEST_P(IcubMacarena, FindsNoPerformanceInTheNotMacarenaRecording) {

@@ -67,13 +67,13 @@ TEST(Models, SimpleModelsAcceptFunctionsLambdasAndStdFunction) {
 }
 
 TEST(Models, DependentModelReceivesConfidences) {
-  InverseModel::Ptr model = SimpleInverseModel::make(
-      "top", StringVector{}, StringVector{"a", "b"},
-      [](const State::KPtr&, const State::KPtr&, const ConfidenceMap& deps) {
-        Signals::Ptr s = Signals::make();
-        s->put<double>("sum", deps.at("a") + deps.at("b"));
-        return s;
-      });
+  InverseModel::Ptr model =
+      SimpleInverseModel::make("top", StringVector{}, StringVector{"a", "b"},
+                               [](const State::KPtr&, const State::KPtr&, const ConfidenceMap& deps) {
+                                 Signals::Ptr s = Signals::make();
+                                 s->put<double>("sum", deps.at("a") + deps.at("b"));
+                                 return s;
+                               });
   EXPECT_EQ(model->dependencies(), (StringVector{"a", "b"}));
   const ConfidenceMap deps{{"a", 1.0}, {"b", 2.5}};
   EXPECT_EQ(model->compute(State::make(), State::KPtr(), deps)->get<double>("sum"), 3.5);

@@ -31,8 +31,7 @@ RecordingOptions notMacarenaOptions() {
   return o;
 }
 
-void expectSameBytes(const std::string& generated, const std::string& shipped,
-                     const std::string& name) {
+void expectSameBytes(const std::string& generated, const std::string& shipped, const std::string& name) {
   ASSERT_FALSE(shipped.empty()) << name << " is missing";
   EXPECT_EQ(generated.size(), shipped.size()) << name;
   // Report the first differing line rather than two huge strings.
@@ -43,8 +42,8 @@ void expectSameBytes(const std::string& generated, const std::string& shipped,
     while (std::getline(a, la) && std::getline(b, lb)) {
       ++line;
       if (la != lb) {
-        ADD_FAILURE() << name << " differs at line " << line << ":\n  generated: "
-                      << la.substr(0, 200) << "\n  shipped:   " << lb.substr(0, 200);
+        ADD_FAILURE() << name << " differs at line " << line << ":\n  generated: " << la.substr(0, 200)
+                      << "\n  shipped:   " << lb.substr(0, 200);
         return;
       }
     }
@@ -57,16 +56,14 @@ void expectSameBytes(const std::string& generated, const std::string& shipped,
 TEST(RecordingGenerator, ShippedMacarenaRecordingRegeneratesByteForByte) {
   std::ostringstream out;
   const GeneratedRecording rec = generateRecording(RecordingOptions(), out);
-  expectSameBytes(out.str(), readFile(kDataDir + "macarena_synthetic.csv"),
-                  "macarena_synthetic.csv");
+  expectSameBytes(out.str(), readFile(kDataDir + "macarena_synthetic.csv"), "macarena_synthetic.csv");
   EXPECT_EQ(rec.performances, 3);
 }
 
 TEST(RecordingGenerator, ShippedNotMacarenaRecordingRegeneratesByteForByte) {
   std::ostringstream out;
   const GeneratedRecording rec = generateRecording(notMacarenaOptions(), out);
-  expectSameBytes(out.str(), readFile(kDataDir + "not_macarena_synthetic.csv"),
-                  "not_macarena_synthetic.csv");
+  expectSameBytes(out.str(), readFile(kDataDir + "not_macarena_synthetic.csv"), "not_macarena_synthetic.csv");
   EXPECT_EQ(rec.performances, 0);
 }
 
@@ -81,8 +78,8 @@ TEST(RecordingGenerator, CommandLineInTheFileReproducesIt) {
     const std::size_t end = shipped.find('\n', at);
     const std::string arguments = shipped.substr(at + marker.size(), end - at - marker.size());
     const std::string output = ::testing::TempDir() + "regenerated_" + name;
-    const std::string command = std::string("\"") + HAMMER_GENERATOR + "\"" + arguments +
-                                " --output \"" + output + "\" 2>/dev/null";
+    const std::string command =
+        std::string("\"") + HAMMER_GENERATOR + "\"" + arguments + " --output \"" + output + "\" 2>/dev/null";
     ASSERT_EQ(std::system(command.c_str()), 0) << command;
     expectSameBytes(readFile(output), shipped, name);
     std::remove(output.c_str());

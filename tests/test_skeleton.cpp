@@ -85,8 +85,8 @@ TEST(Joint, NiteLayoutHasFifteenJointsWithoutWristsAnklesOrHipCenter) {
   ASSERT_EQ(nite.size(), 15u);
   const std::set<Joint> set(nite.begin(), nite.end());
   EXPECT_EQ(set.size(), 15u);
-  for (const Joint absent : {Joint::LeftWrist, Joint::RightWrist, Joint::LeftAnkle,
-                             Joint::RightAnkle, Joint::HipCenter}) {
+  for (const Joint absent :
+       {Joint::LeftWrist, Joint::RightWrist, Joint::LeftAnkle, Joint::RightAnkle, Joint::HipCenter}) {
     EXPECT_EQ(set.count(absent), 0u) << jointName(absent);
   }
   EXPECT_EQ(set.count(Joint::ShoulderCenter), 1u);

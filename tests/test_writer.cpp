@@ -8,8 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -50,8 +50,7 @@ std::vector<Skeleton> syntheticFrames(std::size_t n, const std::vector<Joint>& j
   return frames;
 }
 
-void expectSameWithinPrintedPrecision(const std::vector<Skeleton>& written,
-                                      const std::vector<Skeleton>& read,
+void expectSameWithinPrintedPrecision(const std::vector<Skeleton>& written, const std::vector<Skeleton>& read,
                                       const std::vector<Joint>& joints) {
   ASSERT_EQ(read.size(), written.size());
   const double tol = 0.5e-6 + 1e-12;  // %.6f rounds to the nearest µs / µm
@@ -180,10 +179,10 @@ TEST(CsvSkeletonWriter, RejectsBadRows) {
   Skeleton s;
   s.time = 1;
   s.set(Joint::Head, Vector3(0, 0, 2));
-  EXPECT_THROW(w.write(s), UsageError);                  // missing extra value
-  EXPECT_THROW(w.write(s, {"a", "b"}), UsageError);      // one too many
-  EXPECT_THROW(w.write(s, {"a,b"}), UsageError);         // separator in a value
-  EXPECT_THROW(w.write(s, {"a\nb"}), UsageError);        // line break in a value
+  EXPECT_THROW(w.write(s), UsageError);              // missing extra value
+  EXPECT_THROW(w.write(s, {"a", "b"}), UsageError);  // one too many
+  EXPECT_THROW(w.write(s, {"a,b"}), UsageError);     // separator in a value
+  EXPECT_THROW(w.write(s, {"a\nb"}), UsageError);    // line break in a value
   Skeleton bad = s;
   bad.time = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(w.write(bad, {"x"}), UsageError);

@@ -116,14 +116,22 @@ bool parse(int argc, char** argv, Options& o) {
     const std::string arg = argv[i];
     if (i + 1 >= argc) return false;
     const unsigned long long v = std::strtoull(argv[++i], nullptr, 10);
-    if (arg == "--steps") o.steps = v;
-    else if (arg == "--pairs") o.pairs = static_cast<std::size_t>(v);
-    else if (arg == "--faulty") o.faulty = static_cast<std::size_t>(v);
-    else if (arg == "--threads") o.threads = static_cast<std::size_t>(v);
-    else if (arg == "--warmup") o.warmup = v;
-    else if (arg == "--sample") o.sample = v;
-    else if (arg == "--max-growth-kib") o.maxGrowthKiB = static_cast<std::size_t>(v);
-    else return false;
+    if (arg == "--steps")
+      o.steps = v;
+    else if (arg == "--pairs")
+      o.pairs = static_cast<std::size_t>(v);
+    else if (arg == "--faulty")
+      o.faulty = static_cast<std::size_t>(v);
+    else if (arg == "--threads")
+      o.threads = static_cast<std::size_t>(v);
+    else if (arg == "--warmup")
+      o.warmup = v;
+    else if (arg == "--sample")
+      o.sample = v;
+    else if (arg == "--max-growth-kib")
+      o.maxGrowthKiB = static_cast<std::size_t>(v);
+    else
+      return false;
   }
   return o.pairs > 0 && o.faulty <= o.pairs && o.sample > 0 && o.warmup < o.steps;
 }
@@ -230,7 +238,7 @@ int main(int argc, char** argv) {
   const bool memoryOk = growth <= o.maxGrowthKiB;
   const bool errorsOk = reported.load() == expectedErrors && core.completedSteps() == o.steps;
   std::printf("result: %s\n", memoryOk && errorsOk ? "PASS (memory flat after warm-up)"
-                              : !memoryOk         ? "FAIL (memory grew after warm-up)"
-                                                  : "FAIL (errors or steps miscounted)");
+                              : !memoryOk          ? "FAIL (memory grew after warm-up)"
+                                                   : "FAIL (errors or steps miscounted)");
   return memoryOk && errorsOk ? 0 : 1;
 }
