@@ -25,6 +25,9 @@ option(HAMMER_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${HAMMER_TO
 option(HAMMER_BUILD_TOOLS "Build the evaluation tool (hammer-eval)" ${HAMMER_TOP_LEVEL})
 option(HAMMER_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(HAMMER_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# The Python module `hammer` (python/): on by default when pybind11 and Python 3 are found.
+include(python/detect.cmake)
+option(HAMMER_WITH_PYTHON "Build the Python module hammer (pybind11)" ${HAMMER_PYTHON_FOUND})
 set(HAMMER_SANITIZE "" CACHE STRING "Sanitizers to build with: empty, 'address;undefined' or 'thread'")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -291,4 +294,9 @@ if(HAMMER_BUILD_FUZZERS)
     target_link_libraries(fuzz_${hammer_fuzz_target} PRIVATE hammer_skeleton hammer hammer_build_flags)
     target_link_options(fuzz_${hammer_fuzz_target} PRIVATE -fsanitize=fuzzer)
   endforeach()
+endif()
+
+# --------------------------------------------------------------------- python
+if(HAMMER_WITH_PYTHON)
+  add_subdirectory(python)
 endif()

@@ -1,0 +1,107 @@
+# The Python module `hammer` (pybind11 bindings over the same Core).
+#
+# Configured from the root CMakeLists.txt when HAMMER_WITH_PYTHON is on. The
+# interpreter is the one given as Python3_EXECUTABLE (scripts/test.sh passes
+# /usr/bin/python3: the Debian interpreter whose python3-numpy and
+# python3-pytest the tests use).
+
+if(NOT TARGET hammer_macarena_nao)
+  message(FATAL_ERROR "HAMMER_WITH_PYTHON needs HAMMER_BUILD_EXAMPLES=ON (the module binds the Macarena example)")
+endif()
+# The module is a shared object: the example libraries it links go into it.
+set_target_properties(hammer_macarena hammer_macarena_nao hammer_macarena_icub PROPERTIES
+  POSITION_INDEPENDENT_CODE ON)
+find_package(Python3 3.7 REQUIRED COMPONENTS Interpreter Development.Module)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 CONFIG REQUIRED)
+
+set(hammer_python_sources
+  src/module.cpp
+  src/py_core.cpp
+  src/py_errors.cpp
+  src/py_gil.cpp
+  src/py_macarena.cpp
+  src/py_models.cpp
+  src/py_skeleton.cpp
+  src/py_state.cpp)
+
+# Everything the module defines, in one static library so that the module
+# and the embedded-interpreter benchmark run the very same code.
+add_library(hammer_python_bindings STATIC ${hammer_python_sources})
+set_target_properties(hammer_python_bindings PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(hammer_python_bindings PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(hammer_python_bindings
+  PUBLIC pybind11::headers Python3::Module hammer_macarena_nao hammer_macarena_icub hammer_skeleton hammer
+  PRIVATE hammer_build_flags)
+target_compile_definitions(hammer_python_bindings PRIVATE HAMMER_VERSION_STRING="${PROJECT_VERSION}")
+# pybind11 gives its classes hidden visibility; so must the code that holds them.
+set_target_properties(hammer_python_bindings PROPERTIES CXX_VISIBILITY_PRESET hidden)
+
+pybind11_add_module(hammer_python MODULE src/extension.cpp)
+set_target_properties(hammer_python PROPERTIES OUTPUT_NAME _hammer
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/hammer)
+target_link_libraries(hammer_python PRIVATE hammer_python_bindings hammer_build_flags)
+
+# The pure-Python part of the package and its stubs, next to the extension in
+# the build tree, so that PYTHONPATH=<build>/python imports the build.
+set(hammer_python_package_files
+  hammer/__init__.py
+  hammer/__init__.pyi
+  hammer/skeleton.pyi
+  hammer/macarena.pyi
+  hammer/py.typed)
+foreach(file IN LISTS hammer_python_package_files)
+  configure_file(${file} ${CMAKE_CURRENT_BINARY_DIR}/${file} COPYONLY)
+endforeach()
+
+# Where `cmake --install` puts the package: the prefix's site directory as the
+# interpreter lays it out (Debian: <prefix>/lib/python3.X/dist-packages, on
+# sys.path for the prefixes /usr and /usr/local).
+if(NOT HAMMER_PYTHON_INSTALL_DIR)
+  execute_process(
+    COMMAND ${Python3_EXECUTABLE} -c
+      "import sysconfig; p = sysconfig.get_path('platlib', vars={'platbase': '@', 'base': '@'})[2:]; print(p[6:] if p.startswith('local/') else p)"
+    OUTPUT_VARIABLE hammer_python_site OUTPUT_STRIP_TRAILING_WHITESPACE
+    RESULT_VARIABLE hammer_python_site_result)
+  if(NOT hammer_python_site_result EQUAL 0 OR hammer_python_site STREQUAL "")
+    message(FATAL_ERROR "cannot ask ${Python3_EXECUTABLE} for its site directory")
+  endif()
+  set(HAMMER_PYTHON_INSTALL_DIR ${hammer_python_site} CACHE STRING
+    "Where the hammer package is installed, relative to CMAKE_INSTALL_PREFIX")
+endif()
+install(TARGETS hammer_python LIBRARY DESTINATION ${HAMMER_PYTHON_INSTALL_DIR}/hammer COMPONENT python)
+install(FILES ${hammer_python_package_files} DESTINATION ${HAMMER_PYTHON_INSTALL_DIR}/hammer COMPONENT python)
+
+if(HAMMER_BUILD_TESTS)
+  # pytest with the interpreter the module was built for, on the build tree.
+  add_test(NAME python_tests
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_tests PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};HAMMER_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
+    LABELS "python;concurrency" TIMEOUT 300)
+  # The installed package imports from a fresh prefix (the README's promise).
+  set(hammer_python_stage ${PROJECT_BINARY_DIR}/python-stage)
+  add_test(NAME python_install
+    COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${hammer_python_stage} --component python)
+  add_test(NAME python_import_installed
+    COMMAND ${Python3_EXECUTABLE} -c "import hammer, sys; print(hammer.__version__); sys.exit(0 if hammer.__file__.startswith('${hammer_python_stage}') else 1)")
+  set_tests_properties(python_import_installed PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${hammer_python_stage}/${HAMMER_PYTHON_INSTALL_DIR}"
+    PASS_REGULAR_EXPRESSION "^${PROJECT_VERSION}" FIXTURES_REQUIRED hammer_python_package LABELS "python;package")
+  set_tests_properties(python_install PROPERTIES FIXTURES_SETUP hammer_python_package LABELS "python;package")
+endif()
+
+if(HAMMER_BUILD_BENCHMARKS)
+  find_package(Python3 REQUIRED COMPONENTS Development.Embed)
+  find_package(benchmark REQUIRED)
+  # Google Benchmark with an embedded interpreter: Python and C++ callers of
+  # the same Core, compared in one run (docs/python.md).
+  add_executable(bench_python benchmarks/bench_python.cpp)
+  target_link_libraries(bench_python PRIVATE hammer_python_bindings pybind11::embed benchmark::benchmark
+    hammer_build_flags)
+  target_compile_options(bench_python PRIVATE -O2)
+  set_target_properties(bench_python PROPERTIES CXX_VISIBILITY_PRESET hidden)
+  target_compile_definitions(bench_python PRIVATE
+    HAMMER_PYTHON_PACKAGE_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+    HAMMER_MACARENA_RECORDING="${PROJECT_SOURCE_DIR}/examples/data/macarena_synthetic.csv")
+endif()

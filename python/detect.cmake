@@ -1,0 +1,14 @@
+# Looks for what the Python module needs, so that HAMMER_WITH_PYTHON can
+# default to on exactly when it can be built. Sets HAMMER_PYTHON_FOUND.
+# Give the interpreter explicitly with -DPython3_EXECUTABLE=/usr/bin/python3.
+set(HAMMER_PYTHON_FOUND OFF)
+if(NOT DEFINED HAMMER_WITH_PYTHON OR HAMMER_WITH_PYTHON)
+  find_package(Python3 3.7 QUIET COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    set(PYBIND11_FINDPYTHON ON)
+    find_package(pybind11 2.10 CONFIG QUIET)
+    if(pybind11_FOUND AND HAMMER_BUILD_EXAMPLES)
+      set(HAMMER_PYTHON_FOUND ON)
+    endif()
+  endif()
+endif()
