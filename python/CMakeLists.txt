@@ -78,7 +78,7 @@ if(HAMMER_BUILD_TESTS)
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_tests PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};HAMMER_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
-    LABELS "python;concurrency" TIMEOUT 300)
+    LABELS python TIMEOUT 300)
   # The installed package imports from a fresh prefix (the README's promise).
   set(hammer_python_stage ${PROJECT_BINARY_DIR}/python-stage)
   add_test(NAME python_install

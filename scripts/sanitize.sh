@@ -5,6 +5,9 @@
 #         consumer project cannot link an instrumented static library)
 #   tsan: ThreadSanitizer, only the tests labelled 'concurrency' (build-tsan);
 #         they run the Core on 1, 2 and 4 threads
+# The Python module is not built here: an instrumented extension needs the
+# sanitizer runtime preloaded into the interpreter; it is tested in the
+# normal build (scripts/test.sh).
 # Any sanitizer report fails the script: every runtime halts on the first
 # report, and the test logs are searched for reports as well.
 #
@@ -35,7 +38,7 @@ configure() {  # build-dir sanitizers extra-args...
     -DCMAKE_CXX_COMPILER="$HAMMER_CLANGXX" \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
     -DHAMMER_SANITIZE="$sanitizers" -DHAMMER_WARNINGS_AS_ERRORS=ON \
-    -DHAMMER_BUILD_TESTS=ON -DHAMMER_BUILD_BENCHMARKS=OFF -DHAMMER_BUILD_FUZZERS=OFF "$@" \
+    -DHAMMER_BUILD_TESTS=ON -DHAMMER_BUILD_BENCHMARKS=OFF -DHAMMER_BUILD_FUZZERS=OFF -DHAMMER_WITH_PYTHON=OFF "$@" \
     >"$dir.configure.log" 2>&1 || { cat "$dir.configure.log"; exit 1; }
 }
 

@@ -118,7 +118,7 @@ void defineCore(py::module_& m) {
       .def_readwrite("queueCapacity", &CoreOptions::queueCapacity, "Steps update() may queue (>= 1).")
       .def_readwrite("overflow", &CoreOptions::overflow, "OverflowPolicy when the queue is full.")
       .def_readwrite("inlineThreshold", &CoreOptions::inlineThreshold,
-                     "A level with less estimated work runs on the stepping thread alone (timedelta).")
+                     "A level with less estimated work runs on the stepping thread alone (a timedelta, or float seconds).")
       .def_readwrite("initialConfidence", &CoreOptions::initialConfidence,
                      "Confidence of every pair after registration and after a reset.");
 
