@@ -97,7 +97,7 @@ if(HAMMER_BUILD_BENCHMARKS)
   # Google Benchmark with an embedded interpreter: Python and C++ callers of
   # the same Core, compared in one run (docs/python.md).
   add_executable(bench_python benchmarks/bench_python.cpp)
-  target_link_libraries(bench_python PRIVATE hammer_python_bindings pybind11::embed benchmark::benchmark
+  target_link_libraries(bench_python PRIVATE hammer_python_bindings pybind11::embed Python3::Python benchmark::benchmark
     hammer_build_flags)
   target_compile_options(bench_python PRIVATE -O2)
   set_target_properties(bench_python PROPERTIES CXX_VISIBILITY_PRESET hidden)
