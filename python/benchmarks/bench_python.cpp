@@ -234,9 +234,9 @@ class Reporter : public benchmark::ConsoleReporter {
   }
   void print() const {
     std::printf("\nDerived figures (real time per iteration):\n");
-    for (const char* t : {"1", "2"}) {
-      ratio("step/python/t:" + std::string(t), "step/cpp/t:" + std::string(t),
-            "core.step() of 10 C++ pairs, Python / C++ caller (target <= 2)");
+    for (const std::string t : {"1", "2"}) {
+      ratio("step/python/t:" + t, "step/cpp/t:" + t,
+            "core.step() of 10 C++ pairs on " + t + " thread(s), Python / C++ caller (target <= 2)");
     }
     overhead("pair/python/minimal", "pair/cpp/minimal", 2, "Python model, per call (mechanism only)");
     overhead("pair/python/same_work", "pair/cpp/same_work", 2, "Python model, per call (same work as C++)");
@@ -246,11 +246,11 @@ class Reporter : public benchmark::ConsoleReporter {
 
  private:
   bool has(const std::string& a) const { return nanos_.count(a) != 0; }
-  void ratio(const std::string& a, const std::string& b, const char* what) const {
-    if (has(a) && has(b)) std::printf("  %-72s %6.2f\n", what, nanos_.at(a) / nanos_.at(b));
+  void ratio(const std::string& a, const std::string& b, const std::string& what) const {
+    if (has(a) && has(b)) std::printf("  %-76s %6.2f\n", what.c_str(), nanos_.at(a) / nanos_.at(b));
   }
   void overhead(const std::string& a, const std::string& b, int calls, const char* what) const {
-    if (has(a) && has(b)) std::printf("  %-72s %6.0f ns\n", what, (nanos_.at(a) - nanos_.at(b)) / calls);
+    if (has(a) && has(b)) std::printf("  %-76s %6.0f ns\n", what, (nanos_.at(a) - nanos_.at(b)) / calls);
   }
   std::map<std::string, double> nanos_;
 };
