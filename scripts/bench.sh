@@ -30,3 +30,5 @@ fi
 "$build/bench_core" "${args[@]}"
 "$build/bench_latency" "${latency[@]}" "${args[@]}"
 "$build/bench_readers" "${args[@]}"
+# The Python module's benchmark, when the module is built (HAMMER_WITH_PYTHON).
+if [ -x "$build/python/bench_python" ]; then "$build/python/bench_python" "${args[@]}"; fi

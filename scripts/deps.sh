@@ -19,6 +19,6 @@ hammer_ensure_packages() {
 
 # What building the library, the examples and the tests needs.
 HAMMER_BUILD_PACKAGES=(g++ cmake ninja-build libboost-dev libboost-thread-dev libgtest-dev libgmock-dev
-  libbenchmark-dev)
+  libbenchmark-dev pybind11-dev python3-dev python3-numpy python3-pytest)
 # What the sanitizer and fuzzing stages need in addition.
 HAMMER_CHECK_PACKAGES=(clang libclang-rt-14-dev)

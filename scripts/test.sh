@@ -20,7 +20,8 @@ jobs="$(nproc)"
 build="$root/build"
 echo "== build (Release, warnings are errors)"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHAMMER_WARNINGS_AS_ERRORS=ON \
-  -DHAMMER_BUILD_TESTS=ON -DHAMMER_BUILD_EXAMPLES=ON -DHAMMER_BUILD_BENCHMARKS=ON -DHAMMER_BUILD_TOOLS=ON >/dev/null
+  -DHAMMER_BUILD_TESTS=ON -DHAMMER_BUILD_EXAMPLES=ON -DHAMMER_BUILD_BENCHMARKS=ON -DHAMMER_BUILD_TOOLS=ON \
+  -DHAMMER_WITH_PYTHON=ON -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
 cmake --build "$build" -j"$jobs"
 
 if has_stage sanitize; then
