@@ -31,4 +31,4 @@ fi
 "$build/bench_latency" "${latency[@]}" "${args[@]}"
 "$build/bench_readers" "${args[@]}"
 # The Python module's benchmark, when the module is built (HAMMER_WITH_PYTHON).
-if [ -x "$build/python/bench_python" ]; then "$build/python/bench_python" "${args[@]}"; fi
+if [ -x "$build/bench_python" ]; then "$build/bench_python" "${args[@]}"; fi
