@@ -2,7 +2,9 @@
 Python, run by the Core on its own threads."""
 
 import gc
+import sys
 import threading
+import time
 
 import pytest
 
@@ -341,3 +343,42 @@ def test_confidence_function_receives_copies_it_may_keep():
     for x in [1.0, 2.0, 3.0]:
         core.step(state(x=x))
     assert [(a.get("x"), p.get("x")) for a, p in kept] == [(2.0, 1.0), (3.0, 2.0)]
+
+
+def test_wait_gives_up_the_gil_while_cpp_pairs_run():
+    # C++ pairs only: while main is in wait(), another Python thread runs.
+    core = Core.make(CoreOptions(threads=2, queueCapacity=4096))
+    core.setConfidenceFunction(hammer.macarena.MacarenaConfidence())
+    hammer.macarena.NaoRobot().registerPosePairs(core)
+    angles = State.make()
+    for name in hammer.skeleton.armAngleAspects():
+        angles.put(name, 1.0)
+    counter = [0]
+    running = threading.Event()
+    stop = threading.Event()
+
+    def count():
+        running.set()
+        while not stop.is_set():
+            counter[0] += 1
+            time.sleep(0)  # gives the GIL back to whoever waits for it
+
+    t = threading.Thread(target=count)
+    t.start()
+    running.wait()
+    for _ in range(4000):
+        core.update(angles)
+    # No forced switch of threads: from here main holds the GIL until a
+    # call gives it up, so the counter moves only if wait() does.
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1000.0)
+    try:
+        before = counter[0]
+        core.wait()
+        during = counter[0] - before
+    finally:
+        sys.setswitchinterval(interval)
+    stop.set()
+    t.join()
+    assert core.completedSteps() == 4000
+    assert during > 0
