@@ -84,10 +84,12 @@ if(HAMMER_BUILD_TESTS)
   add_test(NAME python_install
     COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${hammer_python_stage} --component python)
   add_test(NAME python_import_installed
-    COMMAND ${Python3_EXECUTABLE} -c "import hammer, sys; print(hammer.__version__); sys.exit(0 if hammer.__file__.startswith('${hammer_python_stage}') else 1)")
+    COMMAND ${Python3_EXECUTABLE} -P -c
+      "import hammer; assert hammer.__file__.startswith('${hammer_python_stage}/'), hammer.__file__; assert hammer.__version__ == '${PROJECT_VERSION}'; print(hammer.__version__)"
+    WORKING_DIRECTORY ${hammer_python_stage})
   set_tests_properties(python_import_installed PROPERTIES
     ENVIRONMENT "PYTHONPATH=${hammer_python_stage}/${HAMMER_PYTHON_INSTALL_DIR}"
-    PASS_REGULAR_EXPRESSION "^${PROJECT_VERSION}" FIXTURES_REQUIRED hammer_python_package LABELS "python;package")
+    FIXTURES_REQUIRED hammer_python_package LABELS "python;package")
   set_tests_properties(python_install PROPERTIES FIXTURES_SETUP hammer_python_package LABELS "python;package")
 endif()
 

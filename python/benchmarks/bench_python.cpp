@@ -241,7 +241,8 @@ class Reporter : public benchmark::ConsoleReporter {
     overhead("pair/python/minimal", "pair/cpp/minimal", 2, "Python model, per call (mechanism only)");
     overhead("pair/python/same_work", "pair/cpp/same_work", 2, "Python model, per call (same work as C++)");
     ratio("gil/python_pairs/t:2", "gil/python_pairs/t:1", "4 Python pairs, 2 threads / 1 thread");
-    overhead("put60/numpy", "put60/cpp", 1, "numpy float64[60] put + C++ read, beyond the C++ put (target <= 1000 ns)");
+    overhead("put60/numpy", "put60/cpp", 1,
+             "numpy float64[60] put + C++ read, beyond the C++ put (target <= 1000 ns)");
   }
 
  private:

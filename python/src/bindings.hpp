@@ -127,6 +127,23 @@ ConfidenceFunction confidenceFromPython(py::handle function);
 InverseModel::Ptr inverseFromPython(py::handle model);
 ForwardModel::Ptr forwardFromPython(py::handle model);
 
+/**
+ * Calls the method @p method that a Python subclass defines on @p self (a
+ * C++ object with a pybind11 trampoline); needs the GIL.
+ * @throws UsageError naming @p what if the class does not define it
+ * @throws PythonException if it raises
+ */
+template <class Base, class... Args>
+py::object callOverride(const Base* self, const char* method, const std::string& what, Args&&... args) {
+  const py::function function = py::get_override(self, method);
+  if (!function) throw UsageError(what + " (a Python class) does not define " + method + "()");
+  try {
+    return function(std::forward<Args>(args)...);
+  } catch (py::error_already_set& error) {
+    throw PythonException(error);
+  }
+}
+
 /** The Python value of the aspect @p name of @p dictionary, whatever its C++ type. */
 py::object aspectToPython(const detail::Dictionary& dictionary, const std::string& name);
 

@@ -95,9 +95,11 @@ State::KPtr optionalState(const State::Ptr& state) { return state; }
 }  // namespace
 
 void defineCore(py::module_& m) {
-  py::enum_<OverflowPolicy>(m, "OverflowPolicy", "What update() does when the queue of pending steps is full.")
+  py::enum_<OverflowPolicy>(m, "OverflowPolicy",
+                            "What update() does when the queue of pending steps is full.")
       .value("Block", OverflowPolicy::Block, "wait until a step completes: no State is ever lost (default)")
-      .value("KeepLatest", OverflowPolicy::KeepLatest, "drop the oldest queued step, counted in droppedSteps()");
+      .value("KeepLatest", OverflowPolicy::KeepLatest,
+             "drop the oldest queued step, counted in droppedSteps()");
 
   py::class_<CoreOptions>(m, "CoreOptions", "Configuration of a Core (see the C++ CoreOptions).")
       .def(py::init([](std::size_t threads, std::size_t queueCapacity, OverflowPolicy overflow,
@@ -118,7 +120,8 @@ void defineCore(py::module_& m) {
       .def_readwrite("queueCapacity", &CoreOptions::queueCapacity, "Steps update() may queue (>= 1).")
       .def_readwrite("overflow", &CoreOptions::overflow, "OverflowPolicy when the queue is full.")
       .def_readwrite("inlineThreshold", &CoreOptions::inlineThreshold,
-                     "A level with less estimated work runs on the stepping thread alone (a timedelta, or float seconds).")
+                     "A level with less estimated work runs on the stepping thread alone (a timedelta, or "
+                     "float seconds).")
       .def_readwrite("initialConfidence", &CoreOptions::initialConfidence,
                      "Confidence of every pair after registration and after a reset.");
 
@@ -136,7 +139,8 @@ void defineCore(py::module_& m) {
       .def_readonly("step", &StepInfo::step, "Index of the step (as ModelError.step).")
       .def_readonly("failedPairs", &StepInfo::failedPairs, "Pairs that reported an error in this step.")
       .def("__repr__", [](const StepInfo& i) {
-        return "StepInfo(step=" + std::to_string(i.step) + ", failedPairs=" + std::to_string(i.failedPairs) + ")";
+        return "StepInfo(step=" + std::to_string(i.step) + ", failedPairs=" + std::to_string(i.failedPairs) +
+               ")";
       });
 
   using Release = py::call_guard<py::gil_scoped_release>;
@@ -214,7 +218,8 @@ void defineCore(py::module_& m) {
       .def(
           "addStepObserver",
           [](Core& core, const py::object& observer) {
-            if (!PyCallable_Check(observer.ptr())) throw UsageError("addStepObserver(): the observer is not callable");
+            if (!PyCallable_Check(observer.ptr()))
+              throw UsageError("addStepObserver(): the observer is not callable");
             const Core::StepObserver o = PyObserver{PyRef(observer)};
             py::gil_scoped_release release;
             core.addStepObserver(o);
@@ -227,13 +232,15 @@ void defineCore(py::module_& m) {
           [](Core& core, const py::object& handler) {
             Core::ErrorHandler h;
             if (!handler.is_none()) {
-              if (!PyCallable_Check(handler.ptr())) throw UsageError("setErrorHandler(): the handler is not callable");
+              if (!PyCallable_Check(handler.ptr()))
+                throw UsageError("setErrorHandler(): the handler is not callable");
               h = PyErrorHandler{PyRef(handler)};
             }
             py::gil_scoped_release release;
             core.setErrorHandler(h);
           },
-          "handler"_a, "Calls handler(ModelError) on a Core thread with every error, not only the first; None removes it.")
+          "handler"_a,
+          "Calls handler(ModelError) on a Core thread with every error, not only the first; None removes it.")
       .def("pairs", &Core::pairs, Release(), "Names of the registered pairs, in registration order.")
       .def("pairCount", &Core::pairCount, Release())
       .def("levels", &Core::levels, Release(), "Number of levels of the hierarchy.")

@@ -88,7 +88,8 @@ PythonException PythonException::fetch(py::error_already_set& error) {
   if (error.trace() && !error.trace().is_none()) PyException_SetTraceback(value.ptr(), error.trace().ptr());
   std::string text;
   try {
-    py::object lines = py::module_::import("traceback").attr("format_exception")(error.type(), value, error.trace());
+    py::object lines =
+        py::module_::import("traceback").attr("format_exception")(error.type(), value, error.trace());
     text = py::str("").attr("join")(lines).cast<std::string>();
   } catch (py::error_already_set&) {
     text = error.what();
@@ -147,8 +148,9 @@ py::object exceptionToPython(const std::exception_ptr& error) {
     return o;
   } catch (const skeleton::MissingJointError& e) {
     py::object o = make(t.missingJoint, e.what());
-    o.attr("joint") = t.joint != nullptr ? py::reinterpret_borrow<py::object>(t.joint)(static_cast<int>(e.joint()))
-                                         : py::int_(static_cast<int>(e.joint()));
+    o.attr("joint") = t.joint != nullptr
+                          ? py::reinterpret_borrow<py::object>(t.joint)(static_cast<int>(e.joint()))
+                          : py::int_(static_cast<int>(e.joint()));
     return o;
   } catch (const Error& e) {
     return make(t.error, e.what());
@@ -198,9 +200,9 @@ void defineErrors(py::module_& m) {
                      "exception the model raised: a Python exception keeps its type, None if there was "
                      "none) and traceback (the original's traceback as text, empty for a C++ error).",
                      bases(t.error));
-  t.prediction = newError(m, "PredictionError",
-                          "A forward model's prediction lacks a subscribed aspect. Attribute: aspect.",
-                          bases(t.model));
+  t.prediction =
+      newError(m, "PredictionError",
+               "A forward model's prediction lacks a subscribed aspect. Attribute: aspect.", bases(t.model));
   t.nonFinite = newError(m, "NonFiniteConfidenceError",
                          "A confidence function returned NaN or an infinity, or a change that would overflow "
                          "the confidence. Attribute: delta.",
@@ -209,9 +211,9 @@ void defineErrors(py::module_& m) {
                      "Malformed recording or label file. Attributes: file, line, column (1-based; 0 when "
                      "unknown), reason.",
                      bases(t.error));
-  t.missingJoint = newError(m, "MissingJointError",
-                            "A skeleton computation needed a joint the frame does not track. Attribute: joint.",
-                            bases(t.error));
+  t.missingJoint = newError(
+      m, "MissingJointError",
+      "A skeleton computation needed a joint the frame does not track. Attribute: joint.", bases(t.error));
   py::setattr(py::handle(t.model), "Stage", m.attr("Stage"));
 
   // Exceptions of other types fall through to pybind11's own translators.

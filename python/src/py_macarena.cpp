@@ -19,7 +19,8 @@ namespace {
 
 using namespace macarena;
 
-/** hammer.macarena.MacarenaConfidence: the C++ function, callable from Python and by the Core without the GIL. */
+/** hammer.macarena.MacarenaConfidence: the C++ function, callable from Python and by the Core without the
+ * GIL. */
 struct PyMacarenaConfidence : NativeConfidence {
   explicit PyMacarenaConfidence(const ConfidenceOptions& options) : confidence(options) {
     function = makeMacarenaConfidence(options);
@@ -36,13 +37,8 @@ class PyRobotPairs : public RobotPairs {
   }
   void registerPosePairs(Core& core) override {
     GilAcquire gil;
-    py::function method = py::get_override(static_cast<const RobotPairs*>(this), "registerPosePairs");
-    if (!method) throw UsageError("the Python robot does not define registerPosePairs(core)");
-    try {
-      method(py::cast(&core, py::return_value_policy::reference));
-    } catch (py::error_already_set& error) {
-      throw PythonException(error);
-    }
+    callOverride(static_cast<const RobotPairs*>(this), "registerPosePairs", "the robot",
+                 py::cast(&core, py::return_value_policy::reference));
   }
 };
 
@@ -55,7 +51,9 @@ void defineMacarena(py::module_& parent) {
       "interval decision rule, the dance FSM and model, the Nao and iCub pose pairs, and the runner.");
   m.attr("__name__") = "hammer.macarena";
 
-  py::enum_<Arm>(m, "Arm", "One arm, seen from the subject.").value("Left", Arm::Left).value("Right", Arm::Right);
+  py::enum_<Arm>(m, "Arm", "One arm, seen from the subject.")
+      .value("Left", Arm::Left)
+      .value("Right", Arm::Right);
   py::enum_<Pose> pose(m, "Pose", "The five arm poses of the Macarena.");
   pose.value("Resting", Pose::Resting)
       .value("Extended", Pose::Extended)
@@ -77,7 +75,8 @@ void defineMacarena(py::module_& parent) {
       .def_readwrite("left", &Figure::left)
       .def_readwrite("right", &Figure::right)
       .def("__eq__", [](const Figure& a, const Figure& b) { return a == b; })
-      .def("__hash__", [](const Figure& f) { return static_cast<int>(poseIndex(f.left) * 8 + poseIndex(f.right)); })
+      .def("__hash__",
+           [](const Figure& f) { return static_cast<int>(poseIndex(f.left) * 8 + poseIndex(f.right)); })
       .def("__repr__", [](const Figure& f) { return toString(f); });
   m.def(
       "choreography", [] { return std::vector<Figure>(choreography().begin(), choreography().end()); },
@@ -106,7 +105,8 @@ void defineMacarena(py::module_& parent) {
                   "Equation 1: |actual - predicted| wrapped into [0, pi].")
       .def_static("reward", &MacarenaConfidence::reward, "error"_a, "threshold"_a, "Equation 2.")
       .def(
-          "threshold", [](const PyMacarenaConfidence& c, const std::string& a) { return c.confidence.threshold(a); },
+          "threshold",
+          [](const PyMacarenaConfidence& c, const std::string& a) { return c.confidence.threshold(a); },
           "aspect"_a)
       .def("options", [](const PyMacarenaConfidence& c) { return c.confidence.options(); });
 
@@ -129,7 +129,8 @@ void defineMacarena(py::module_& parent) {
             if (!d.add(confidences, decision)) return py::none();
             return py::cast(decision);
           },
-          "confidences"_a, "Counts one frame; returns the IntervalDecision on an interval's last frame, else None.")
+          "confidences"_a,
+          "Counts one frame; returns the IntervalDecision on an interval's last frame, else None.")
       .def("interval", &IntervalDecider::interval)
       .def("frames", &IntervalDecider::frames);
 
@@ -189,8 +190,8 @@ void defineMacarena(py::module_& parent) {
                                        "registerPosePairs(core), or use NaoRobot / IcubRobot.")
       .def(py::init<>())
       .def("name", &RobotPairs::name)
-      .def("registerPosePairs", &RobotPairs::registerPosePairs, "core"_a, py::call_guard<py::gil_scoped_release>(),
-           "Registers the ten pose pairs with core.");
+      .def("registerPosePairs", &RobotPairs::registerPosePairs, "core"_a,
+           py::call_guard<py::gil_scoped_release>(), "Registers the ten pose pairs with core.");
   py::class_<nao::NaoRobot, RobotPairs>(m, "NaoRobot", "The Nao's ten pose pairs (C++ models).")
       .def(py::init<>());
   py::class_<icub::IcubRobot, RobotPairs>(m, "IcubRobot",
@@ -198,7 +199,8 @@ void defineMacarena(py::module_& parent) {
       .def(py::init<>());
   py::class_<nao::NaoPoseInverseModel, InverseModel, boost::shared_ptr<nao::NaoPoseInverseModel>>(
       m, "NaoPoseInverseModel", "Inverse model of one Nao pose (C++).")
-      .def(py::init([](Arm arm, Pose pose) { return boost::make_shared<nao::NaoPoseInverseModel>(arm, pose); }),
+      .def(py::init(
+               [](Arm arm, Pose pose) { return boost::make_shared<nao::NaoPoseInverseModel>(arm, pose); }),
            "arm"_a, "pose"_a);
   py::class_<nao::NaoArmForwardModel, ForwardModel, boost::shared_ptr<nao::NaoArmForwardModel>>(
       m, "NaoArmForwardModel", "Forward model of an ideal Nao arm (C++; one instance per pair).")

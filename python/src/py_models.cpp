@@ -46,14 +46,9 @@ class PyInverseModel : public InverseModel {
   Signals::KPtr execute(const State::KPtr& current, const State::KPtr& target,
                         const ConfidenceMap& dependencies) override {
     GilAcquire gil;
-    py::function method = py::get_override(static_cast<const InverseModel*>(this), "execute");
-    if (!method) throw UsageError("inverse model '" + name() + "' (a Python class) does not define execute()");
-    py::object result;
-    try {
-      result = method(share(current), share(target), dependencies);
-    } catch (py::error_already_set& error) {
-      throw PythonException(error);
-    }
+    const py::object result =
+        callOverride(static_cast<const InverseModel*>(this), "execute", "inverse model '" + name() + "'",
+                     share(current), share(target), dependencies);
     return resultOf<Signals>(result, "inverse model", name(), "Signals");
   }
 };
@@ -66,14 +61,8 @@ class PyForwardModel : public ForwardModel {
  protected:
   State::KPtr execute(const Signals::KPtr& signals) override {
     GilAcquire gil;
-    py::function method = py::get_override(static_cast<const ForwardModel*>(this), "execute");
-    if (!method) throw UsageError("forward model '" + name() + "' (a Python class) does not define execute()");
-    py::object result;
-    try {
-      result = method(share(signals));
-    } catch (py::error_already_set& error) {
-      throw PythonException(error);
-    }
+    const py::object result = callOverride(static_cast<const ForwardModel*>(this), "execute",
+                                           "forward model '" + name() + "'", share(signals));
     return resultOf<State>(result, "forward model", name(), "State");
   }
 };
@@ -132,13 +121,15 @@ boost::shared_ptr<Model> keepPython(py::handle object) {
 
 InverseModel::Ptr inverseFromPython(py::handle model) {
   if (!py::isinstance<InverseModel>(model))
-    throw RegistrationError("", "the inverse model is a " + pythonTypeName(model) + ", not a hammer.InverseModel");
+    throw RegistrationError(
+        "", "the inverse model is a " + pythonTypeName(model) + ", not a hammer.InverseModel");
   return keepPython<InverseModel, PyInverseModel>(model);
 }
 
 ForwardModel::Ptr forwardFromPython(py::handle model) {
   if (!py::isinstance<ForwardModel>(model))
-    throw RegistrationError("", "the forward model is a " + pythonTypeName(model) + ", not a hammer.ForwardModel");
+    throw RegistrationError(
+        "", "the forward model is a " + pythonTypeName(model) + ", not a hammer.ForwardModel");
   return keepPython<ForwardModel, PyForwardModel>(model);
 }
 
@@ -150,15 +141,15 @@ ConfidenceFunction confidenceFromPython(py::handle function) {
 }
 
 void defineModels(py::module_& m) {
-  py::class_<NativeConfidence>(m, "ConfidenceFunction",
-                               "A confidence function implemented in C++: the Core calls it without the GIL.\n\n"
-                               "Called as f(pair, actual, predicted) -> float, like a Python confidence "
-                               "function.")
+  py::class_<NativeConfidence>(
+      m, "ConfidenceFunction",
+      "A confidence function implemented in C++: the Core calls it without the GIL.\n\n"
+      "Called as f(pair, actual, predicted) -> float, like a Python confidence "
+      "function.")
       .def(
           "__call__",
-          [](const NativeConfidence& f, const std::string& pair, const State& actual, const State& predicted) {
-            return f.function(pair, actual, predicted);
-          },
+          [](const NativeConfidence& f, const std::string& pair, const State& actual,
+             const State& predicted) { return f.function(pair, actual, predicted); },
           "pair"_a, "actual"_a, "predicted"_a);
 
   py::class_<InverseModel, PyInverseModel, boost::shared_ptr<InverseModel>>(

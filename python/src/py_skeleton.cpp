@@ -138,7 +138,8 @@ void defineSkeleton(py::module_& parent) {
       .def(py::init<const std::string&>(), "path"_a)
       .def("lastTimeUs", &Msrc12Reader::lastTimeUs);
   py::class_<PrecogReader, SkeletonReader>(m, "PrecogReader", "PRECOG 2016 files.")
-      .def(py::init<const std::string&, double>(), "path"_a, "framePeriod"_a = PrecogReader::kDefaultFramePeriod)
+      .def(py::init<const std::string&, double>(), "path"_a,
+           "framePeriod"_a = PrecogReader::kDefaultFramePeriod)
       .def("framePeriod", &PrecogReader::framePeriod);
   m.def("openRecording", &openRecording, "path"_a,
         "Opens path with the reader its content calls for (own CSV, PRECOG or MSRC-12).");

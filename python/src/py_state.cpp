@@ -241,14 +241,15 @@ void bindDictionary(py::module_& m, const char* kind, const char* doc) {
       .def(py::init<>(), "A new, empty dictionary.")
       .def_static("make", &T::make, "A new, empty dictionary (as T::make() in C++).")
       .def(
-          "put", [](T& d, const std::string& name, const py::object& value) { putValue(d, name, value); }, "name"_a,
-          "value"_a,
+          "put", [](T& d, const std::string& name, const py::object& value) { putValue(d, name, value); },
+          "name"_a, "value"_a,
           "Stores value under name, replacing what was there.\n\n"
           "float -> double, int -> int (long long beyond 32 bits), bool -> bool, str -> std::string, a list "
           "of floats or a 1-D float64 numpy array -> std::vector<double>, a list of str -> "
           "std::vector<std::string>, Vector3 -> skeleton::Vector3. Anything else raises AspectTypeError.")
       .def(
-          "get", [](const T& d, const std::string& name, const py::object& type) { return getTyped(d, name, type); },
+          "get",
+          [](const T& d, const std::string& name, const py::object& type) { return getTyped(d, name, type); },
           "name"_a, "type"_a = py::none(),
           "The value of name, converted to Python.\n\n"
           "With type (float, int, bool, str, list, numpy.ndarray or a hammer class), the value must be of "
@@ -295,7 +296,8 @@ void bindDictionary(py::module_& m, const char* kind, const char* doc) {
       .def("__contains__", [](const T& d, const std::string& name) { return d.has(name); })
       .def("__iter__", [](const T& d) { return py::iter(py::cast(d.names())); })
       .def("__getitem__", [](const T& d, const std::string& name) { return aspectToPython(d, name); })
-      .def("__setitem__", [](T& d, const std::string& name, const py::object& value) { putValue(d, name, value); })
+      .def("__setitem__",
+           [](T& d, const std::string& name, const py::object& value) { putValue(d, name, value); })
       .def("__delitem__",
            [kind](T& d, const std::string& name) {
              if (!d.erase(name)) throw MissingAspectError(name, kind);

@@ -15,34 +15,30 @@ MODULES = {"__init__.pyi": hammer, "skeleton.pyi": hammer.skeleton, "macarena.py
 STUB_ONLY = {"AspectValue", "ConfidenceCallable", "_Dictionary"}  # typing helpers of the stubs
 
 
-def stub_tree(file):
-    with open(os.path.join(PACKAGE_DIR, file)) as stub:
-        tree = ast.parse(stub.read())
-    names, classes = set(), {}
-    for node in tree.body:
-        if isinstance(node, ast.ClassDef):
-            names.add(node.name)
-            classes[node.name] = node
-        elif isinstance(node, ast.FunctionDef):
+def defined(body):
+    """Names a block of stub statements defines: classes, functions, variables."""
+    names = set()
+    for node in body:
+        if isinstance(node, (ast.ClassDef, ast.FunctionDef)):
             names.add(node.name)
         elif isinstance(node, ast.AnnAssign):
             names.add(node.target.id)
         elif isinstance(node, ast.Assign):
             names.update(t.id for t in node.targets)
-    return names, classes
+    return names
+
+
+def stub_tree(file):
+    with open(os.path.join(PACKAGE_DIR, file)) as stub:
+        tree = ast.parse(stub.read())
+    classes = {node.name: node for node in tree.body if isinstance(node, ast.ClassDef)}
+    return defined(tree.body), classes
 
 
 def members(classes, name):
     """Method and attribute names of a stub class and its stub bases."""
     node = classes[name]
-    found = set()
-    for item in node.body:
-        if isinstance(item, ast.FunctionDef):
-            found.add(item.name)
-        elif isinstance(item, ast.AnnAssign):
-            found.add(item.target.id)
-        elif isinstance(item, ast.Assign):
-            found.update(t.id for t in item.targets)
+    found = defined(node.body)
     for base in node.bases:
         if isinstance(base, ast.Name) and base.id in classes:
             found |= members(classes, base.id)
