@@ -1,11 +1,14 @@
 # ---------------------------------------------------------------- core library
 add_library(hammer
   aspect_key.cpp
+  child_reset.cpp
   core.cpp
   dictionary.cpp
   errors.cpp
   fork_join_pool.cpp
   models.cpp
+  schedule.cpp
+  step_runner.cpp
   version.cpp)
 add_library(hammer::hammer ALIAS hammer)
 set_target_properties(hammer PROPERTIES
