@@ -382,3 +382,32 @@ def test_wait_gives_up_the_gil_while_cpp_pairs_run():
     t.join()
     assert core.completedSteps() == 4000
     assert during > 0
+
+
+def test_the_interpreter_exits_cleanly_after_finishing_queued_python_steps():
+    import subprocess
+    import textwrap
+
+    script = textwrap.dedent("""
+        import atexit
+        seen = []
+        atexit.register(lambda: print("steps run before exit:", len(seen)))  # runs after hammer's
+        import hammer
+        def inverse(current, target):
+            seen.append(current.get("x"))
+            return hammer.Signals.make()
+        core = hammer.Core.make(hammer.CoreOptions(threads=2, inlineThreshold=0.0))
+        for i in range(3):
+            core.registerPair(hammer.SimpleInverseModel.make("p%d" % i, ["x"], inverse),
+                              hammer.SimpleForwardModel.make("p%d" % i, lambda s: hammer.State.make()))
+        core.setConfidenceFunction(lambda pair, actual, predicted: 0.0)
+        for i in range(50):
+            state = hammer.State.make()
+            state.put("x", float(i))
+            core.update(state)
+        # No wait(): the module finishes the steps at exit (and drops their
+        # errors: the empty predictions lack "x").
+    """)
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.strip() == "steps run before exit: 150"
