@@ -3,9 +3,12 @@
 skeleton stream with the Nao's ten pose pairs and the dance FSM.
 
 It shows how to: read a recording frame by frame, turn each frame into the
-six-angle State, step a Core holding C++ pairs from Python, apply the paper's
-decision rule in Python (every 15 frames the most confident pair of each arm
-wins, then all confidences reset), and read the dance model's detections.
+six-angle State, step a Core holding C++ pairs from Python, take each step's
+confidences with a Python step observer, apply the paper's decision rule in
+Python (every 15 frames the most confident pair of each arm wins), and read
+the dance model's detections. The dance model resets the pose pairs'
+confidences after each decision itself (a ChildReset): the program only
+reads.
 
 Pair graph (as examples/nao_macarena.cpp):
 
@@ -75,6 +78,10 @@ def run(recording, threads=1, interval=15, python_confidence=False, out=None):
     core.setConfidenceFunction(macarena_confidence if python_confidence else macarena.MacarenaConfidence())
     robot = macarena.NaoRobot()
     robot.registerPosePairs(core)
+    # Added before the dance model's reset observer: sees each step's
+    # confidences before the reset that follows a decision.
+    last = {}
+    core.addStepObserver(lambda info: last.update(core.confidences()))
     dance = macarena.DanceModel.registerWith(core, macarena.DanceOptions(interval=interval))
     if out:
         print("HAMMER Macarena from Python: %s, %d pairs in %d levels, %d thread(s)"
@@ -88,10 +95,8 @@ def run(recording, threads=1, interval=15, python_confidence=False, out=None):
         frames += 1
         if frames % interval != 0:
             continue
-        confidences = core.confidences()
-        core.resetConfidences()
-        left = best_pose(confidences, macarena.Arm.Left)
-        right = best_pose(confidences, macarena.Arm.Right)
+        left = best_pose(last, macarena.Arm.Left)
+        right = best_pose(last, macarena.Arm.Right)
         decisions.append((len(decisions), frames - interval, frames - 1, left, right))
         if out:
             print("  %3d  frames %-10s %-10s %s" % (len(decisions) - 1, "%d-%d" % (frames - interval, frames - 1),

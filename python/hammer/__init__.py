@@ -24,9 +24,11 @@ import sys as _sys
 from hammer._hammer import (  # noqa: F401  (the public API)
     AspectError,
     AspectTypeError,
+    ChildReset,
     ConfidenceFunction,
     Core,
     CoreOptions,
+    DependencyConfidences,
     Error,
     ForwardModel,
     InverseModel,
@@ -60,9 +62,11 @@ _sys.modules[__name__ + ".macarena"] = macarena
 __all__ = [
     "AspectError",
     "AspectTypeError",
+    "ChildReset",
     "ConfidenceFunction",
     "Core",
     "CoreOptions",
+    "DependencyConfidences",
     "Error",
     "ForwardModel",
     "InverseModel",

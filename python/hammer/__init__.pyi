@@ -101,11 +101,26 @@ class CoreOptions:
     def __init__(self, threads: int = 0, queueCapacity: int = 64, overflow: OverflowPolicy = ...,
                  inlineThreshold: Union[datetime.timedelta, float] = ..., initialConfidence: float = 0.0) -> None: ...
 
+class DependencyConfidences(enum.Enum):
+    ThisStep: int
+    PreviousStep: int
+
 class PairOptions:
     exclusionGroup: str
     confidence: Optional[Union[ConfidenceCallable, ConfidenceFunction]]
+    decay: float
+    dependencyConfidences: DependencyConfidences
     def __init__(self, exclusionGroup: str = "",
-                 confidence: Optional[Union[ConfidenceCallable, ConfidenceFunction]] = None) -> None: ...
+                 confidence: Optional[Union[ConfidenceCallable, ConfidenceFunction]] = None,
+                 decay: float = 1.0, dependencyConfidences: DependencyConfidences = ...) -> None: ...
+
+class ChildReset:
+    """Resets the confidences of a set of pairs at the end of a step in which request() was called."""
+    @staticmethod
+    def attach(core: Core, children: Sequence[str]) -> ChildReset: ...
+    def request(self) -> None: ...
+    def resets(self) -> int: ...
+    def children(self) -> List[str]: ...
 
 class StepInfo:
     @property

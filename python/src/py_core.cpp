@@ -5,6 +5,7 @@
 #include <mutex>
 #include <set>
 
+#include <hammer/child_reset.hpp>
 #include <hammer/core.hpp>
 
 #include "bindings.hpp"
@@ -68,6 +69,8 @@ void drainCores() {
 struct PyPairOptions {
   std::string exclusionGroup;
   py::object confidence = py::none();
+  double decay = 1.0;
+  DependencyConfidences dependencyConfidences = DependencyConfidences::ThisStep;
 };
 
 struct PyObserver {
@@ -125,15 +128,27 @@ void defineCore(py::module_& m) {
       .def_readwrite("initialConfidence", &CoreOptions::initialConfidence,
                      "Confidence of every pair after registration and after a reset.");
 
+  py::enum_<DependencyConfidences>(m, "DependencyConfidences",
+                                   "Which confidences of its dependencies a dependent pair's inverse model "
+                                   "receives.")
+      .value("ThisStep", DependencyConfidences::ThisStep, "as updated by this step's evaluation (default)")
+      .value("PreviousStep", DependencyConfidences::PreviousStep, "as at the end of the previous step");
+
   py::class_<PyPairOptions>(m, "PairOptions", "Extra settings of one pair (Core.registerPair).")
-      .def(py::init([](const std::string& group, py::object confidence) {
-             return PyPairOptions{group, std::move(confidence)};
+      .def(py::init([](const std::string& group, py::object confidence, double decay,
+                       DependencyConfidences dependencyConfidences) {
+             return PyPairOptions{group, std::move(confidence), decay, dependencyConfidences};
            }),
-           "exclusionGroup"_a = "", "confidence"_a = py::none())
+           "exclusionGroup"_a = "", "confidence"_a = py::none(), "decay"_a = PairOptions().decay,
+           "dependencyConfidences"_a = PairOptions().dependencyConfidences)
       .def_readwrite("exclusionGroup", &PyPairOptions::exclusionGroup,
                      "Pairs of one non-empty group never run concurrently.")
       .def_readwrite("confidence", &PyPairOptions::confidence,
-                     "Overrides the Core-wide confidence function for this pair (None: no override).");
+                     "Overrides the Core-wide confidence function for this pair (None: no override).")
+      .def_readwrite("decay", &PyPairOptions::decay,
+                     "Each evaluation sets c(t+1) = decay * c(t) + dc; 1.0 is the paper's rule.")
+      .def_readwrite("dependencyConfidences", &PyPairOptions::dependencyConfidences,
+                     "Which confidences of its dependencies the inverse model receives.");
 
   py::class_<StepInfo>(m, "StepInfo", "Told to step observers after each completed step.")
       .def_readonly("step", &StepInfo::step, "Index of the step (as ModelError.step).")
@@ -164,6 +179,8 @@ void defineCore(py::module_& m) {
             PairOptions o;
             if (options != nullptr) {
               o.exclusionGroup = options->exclusionGroup;
+              o.decay = options->decay;
+              o.dependencyConfidences = options->dependencyConfidences;
               if (!options->confidence.is_none()) o.confidence = confidenceFromPython(options->confidence);
             }
             py::gil_scoped_release release;
@@ -206,7 +223,7 @@ void defineCore(py::module_& m) {
             core.step(optionalState(current), optionalState(target));
           },
           "current"_a, "target"_a = State::Ptr(), Release(), "update() then wait().")
-      .def("confidences", &Core::confidences, Release(),
+      .def("confidences", static_cast<ConfidenceMap (Core::*)() const>(&Core::confidences), Release(),
            "Every pair's confidence as of the last completed step, as a dict.")
       .def("confidence", &Core::confidence, "pair"_a, Release(), "One pair's confidence.")
       .def("setConfidence", &Core::setConfidence, "pair"_a, "value"_a, Release(),
@@ -249,6 +266,17 @@ void defineCore(py::module_& m) {
       .def("droppedSteps", &Core::droppedSteps, Release())
       .def("errorCount", &Core::errorCount, Release())
       .def("pending", &Core::pending, Release(), "Steps queued or running.");
+
+  py::class_<ChildReset, boost::shared_ptr<ChildReset>>(
+      m, "ChildReset",
+      "Resets the confidences of a set of pairs at the end of every step in which request() was called: "
+      "a high-level model that decides over its children's confidences asks for the reset from its "
+      "execute().")
+      .def_static("attach", &ChildReset::attach, "core"_a, "children"_a, Release(),
+                  "Adds to core the step observer that resets children; returns the ChildReset.")
+      .def("request", &ChildReset::request, "Asks for a reset of the children at the end of the current step.")
+      .def("resets", &ChildReset::resets, "Resets done so far.")
+      .def("children", &ChildReset::children, "The pairs it resets.");
 
   py::module_::import("atexit").attr("register")(py::cpp_function(&drainCores));
 }

@@ -183,7 +183,10 @@ void defineMacarena(py::module_& parent) {
           "handler"_a, "Called (on a Core thread) with every DanceDetection. Set it before the first step.")
       .def("detections", &DanceModel::detections)
       .def("detectionCount", &DanceModel::detectionCount)
-      .def("decisions", &DanceModel::decisions);
+      .def("decisions", &DanceModel::decisions)
+      .def("decisionsSince", &DanceModel::decisionsSince, "first"_a, "The decisions from the first-th on.")
+      .def("decisionCount", &DanceModel::decisionCount)
+      .def("resets", &DanceModel::resets, "Resets of the pose pairs' confidences so far (one per decision).");
 
   py::class_<RobotPairs, PyRobotPairs>(m, "RobotPairs",
                                        "A robot's ten pose pairs. Subclass it in Python with name() and "
@@ -215,7 +218,8 @@ void defineMacarena(py::module_& parent) {
       .def_readwrite("svgPath", &MacarenaOptions::svgPath)
       .def_readwrite("confidence", &MacarenaOptions::confidence)
       .def_readwrite("fsm", &MacarenaOptions::fsm)
-      .def_readwrite("printTimeline", &MacarenaOptions::printTimeline);
+      .def_readwrite("printTimeline", &MacarenaOptions::printTimeline)
+      .def_readwrite("help", &MacarenaOptions::help);
   py::class_<IntervalResult>(m, "IntervalResult", "One interval as the runner saw it.")
       .def_readonly("decision", &IntervalResult::decision)
       .def_readonly("startTime", &IntervalResult::startTime)
