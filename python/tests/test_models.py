@@ -411,3 +411,44 @@ def test_the_interpreter_exits_cleanly_after_finishing_queued_python_steps():
     run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
     assert run.returncode == 0, run.stderr
     assert run.stdout.strip() == "steps run before exit: 150"
+
+
+def test_decay_and_a_child_reset_requested_by_a_python_model():
+    core = Core.make(CoreOptions(threads=1))
+    core.registerPair(*echo_pair("a"), hammer.PairOptions(decay=0.5))
+
+    class Parent(InverseModel):
+        """Asks for a reset of its child every second step."""
+
+        def __init__(self):
+            super().__init__("parent", ["x"], ["a"])
+            self.reset = None
+            self.steps = 0
+
+        def execute(self, current, target, dependencies):
+            self.steps += 1
+            if self.steps % 2 == 0:
+                self.reset.request()
+            signals = Signals.make()
+            signals.put("x", current.get("x"))
+            return signals
+
+    parent = Parent()
+    core.registerPair(parent, Identity("parent"))
+    parent.reset = hammer.ChildReset.attach(core, ["a"])
+    assert parent.reset.children() == ["a"]
+    core.setConfidenceFunction(exact)
+    history = []
+    for _ in range(4):
+        core.step(state(x=1.0))
+        history.append(core.confidence("a"))
+    # c = 0.5 c + 1 from step 1 on; reset after steps 1 and 3.
+    assert history == [0.0, 0.0, 1.0, 0.0]
+    assert parent.reset.resets() == 2
+
+    core = Core.make(CoreOptions(threads=1))
+    core.registerPair(*echo_pair("a"), hammer.PairOptions(decay=0.5))
+    core.setConfidenceFunction(exact)
+    for _ in range(4):
+        core.step(state(x=1.0))
+    assert core.confidence("a") == 1.75  # 1, 1.5, 1.75
