@@ -22,6 +22,7 @@ build="$root/build"
 echo "== build (Release, warnings are errors)"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHAMMER_WARNINGS_AS_ERRORS=ON \
   -DHAMMER_BUILD_TESTS=ON -DHAMMER_BUILD_EXAMPLES=ON -DHAMMER_BUILD_BENCHMARKS=ON -DHAMMER_BUILD_TOOLS=ON \
+  -DHAMMER_WITH_PYTHON=ON -DPython3_EXECUTABLE=/usr/bin/python3 \
   ${HAMMER_DATA_DIR:+-DHAMMER_DATA_DIR="$HAMMER_DATA_DIR"} >/dev/null
 cmake --build "$build" -j"$jobs"
 
