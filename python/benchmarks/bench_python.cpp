@@ -230,10 +230,12 @@ class Reporter : public benchmark::ConsoleReporter {
       if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
       std::string name = run.run_name.str();
       nanos_[name] = run.GetAdjustedRealTime();  // ns (the default time unit)
+      cpu_[name] = run.GetAdjustedCPUTime();
     }
   }
   void print() const {
-    std::printf("\nDerived figures (real time per iteration):\n");
+    std::printf(
+        "\nDerived figures (per iteration, real time; CPU time of the calling thread in brackets):\n");
     for (const std::string t : {"1", "2"}) {
       ratio("step/python/t:" + t, "step/cpp/t:" + t,
             "core.step() of 10 C++ pairs on " + t + " thread(s), Python / C++ caller (target <= 2)");
@@ -248,12 +250,17 @@ class Reporter : public benchmark::ConsoleReporter {
  private:
   bool has(const std::string& a) const { return nanos_.count(a) != 0; }
   void ratio(const std::string& a, const std::string& b, const std::string& what) const {
-    if (has(a) && has(b)) std::printf("  %-76s %6.2f\n", what.c_str(), nanos_.at(a) / nanos_.at(b));
+    if (has(a) && has(b))
+      std::printf("  %-76s %6.2f  (%.2f)\n", what.c_str(), nanos_.at(a) / nanos_.at(b),
+                  cpu_.at(a) / cpu_.at(b));
   }
   void overhead(const std::string& a, const std::string& b, int calls, const char* what) const {
-    if (has(a) && has(b)) std::printf("  %-76s %6.0f ns\n", what, (nanos_.at(a) - nanos_.at(b)) / calls);
+    if (has(a) && has(b))
+      std::printf("  %-76s %6.0f ns  (%.0f ns)\n", what, (nanos_.at(a) - nanos_.at(b)) / calls,
+                  (cpu_.at(a) - cpu_.at(b)) / calls);
   }
   std::map<std::string, double> nanos_;
+  std::map<std::string, double> cpu_;
 };
 
 }  // namespace
