@@ -206,7 +206,7 @@ void defineCore(py::module_& m) {
             core.step(optionalState(current), optionalState(target));
           },
           "current"_a, "target"_a = State::Ptr(), Release(), "update() then wait().")
-      .def("confidences", &Core::confidences, Release(),
+      .def("confidences", static_cast<ConfidenceMap (Core::*)() const>(&Core::confidences), Release(),
            "Every pair's confidence as of the last completed step, as a dict.")
       .def("confidence", &Core::confidence, "pair"_a, Release(), "One pair's confidence.")
       .def("setConfidence", &Core::setConfidence, "pair"_a, "value"_a, Release(),
