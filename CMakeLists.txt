@@ -84,6 +84,11 @@ target_include_directories(hammer_skeleton PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hammer_skeleton PUBLIC hammer PRIVATE $<BUILD_INTERFACE:hammer_build_flags>)
 
+# Learned gesture pairs (hammer::learned), on top of the skeleton library.
+add_subdirectory(src/learned)
+# Text formatting shared by the tools' reports and the examples' plots (internal).
+add_subdirectory(src/util)
+
 # -------------------------------------------------------------------- install
 include(CMakePackageConfigHelpers)
 # The libraries, headers and package files form the "hammer" component;
@@ -116,7 +121,7 @@ if(HAMMER_BUILD_EXAMPLES)
     examples/macarena/runner.cpp
     examples/macarena/svg_plot.cpp)
   target_include_directories(hammer_macarena PUBLIC ${PROJECT_SOURCE_DIR}/examples)
-  target_link_libraries(hammer_macarena PUBLIC hammer_skeleton PRIVATE hammer_build_flags)
+  target_link_libraries(hammer_macarena PUBLIC hammer_skeleton PRIVATE hammer_format hammer_build_flags)
   target_compile_definitions(hammer_macarena PRIVATE
     HAMMER_MACARENA_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
   add_library(hammer_macarena_nao STATIC
@@ -147,12 +152,18 @@ if(HAMMER_BUILD_TOOLS)
   # EVAL-TOOL (hammer-eval goes here)
   # Gesture models (HAMMER pairs + decision layer), metrics and reports.
   add_library(hammer_gestures STATIC
+    tools/eval/crossval.cpp
+    tools/eval/crossval_report.cpp
     tools/eval/gestures.cpp
+    tools/eval/learned_eval.cpp
     tools/eval/metrics.cpp
-    tools/eval/report.cpp)
+    tools/eval/report.cpp
+    tools/eval/report_json.cpp
+    tools/eval/report_svg.cpp
+    tools/eval/report_text.cpp)
   add_library(hammer::gestures ALIAS hammer_gestures)
   target_include_directories(hammer_gestures PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/tools/eval>)
-  target_link_libraries(hammer_gestures PUBLIC hammer_skeleton hammer PRIVATE hammer_build_flags)
+  target_link_libraries(hammer_gestures PUBLIC hammer_learned hammer_skeleton hammer PRIVATE hammer_format hammer_build_flags)
   add_executable(hammer-eval tools/eval/main.cpp)
   target_link_libraries(hammer-eval PRIVATE hammer_gestures hammer_build_flags)
   install(TARGETS hammer-eval RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

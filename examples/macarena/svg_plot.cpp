@@ -8,6 +8,8 @@
 
 #include <hammer/errors.hpp>
 
+#include "util/format.hpp"
+
 namespace HAMMER {
 namespace macarena {
 
@@ -16,35 +18,8 @@ namespace {
 const char* const kColours[kPoseCount] = {"#7f7f7f", "#1f77b4", "#2ca02c", "#d62728", "#9467bd"};
 const char* const kLetters[kPoseCount] = {"R", "E", "C", "H", "P"};
 
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 // Fixed-point formatting independent of the stream's state and locale.
-std::string num(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.1f", v);
-  return buffer;
-}
+std::string num(double v) { return format::fixed(v, 1); }
 
 double asDouble(std::size_t v) { return static_cast<double>(v); }
 
@@ -94,7 +69,8 @@ void ConfidencePlot::write(std::ostream& out) const {
       << "\" viewBox=\"0 0 " << num(width) << ' ' << num(height)
       << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"" << num(left) << "\" y=\"22\" font-size=\"15\">" << escape(title_) << "</text>\n"
+      << "<text x=\"" << num(left) << "\" y=\"22\" font-size=\"15\">" << format::xmlEscape(title_)
+      << "</text>\n"
       << "<text x=\"" << num(left)
       << "\" y=\"38\">confidence of each pose pair per frame; dashed"
          " lines: decisions (every interval, then reset); strips: decision, ground truth;"

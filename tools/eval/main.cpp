@@ -3,36 +3,51 @@
 // docs/evaluation.md.
 //
 //   hammer-eval <folder|file>... [--json out.json] [--svg out.svg]
-//               [--svg-recording NAME] [--threads N]
+//               [--svg-recording NAME] [--threads N] [--models FILE]
+//   hammer-eval <folder|file>... --cross-validate subject [--json out.json] [--threads N]
 //
 // Exit status: 0 if at least one recording was evaluated, 1 if none could
-// be, 2 on a usage error.
+// be (or a file could not be read or written), 2 on a usage error.
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include <hammer/errors.hpp>
+#include <hammer/learned/model_file.hpp>
+
+#include "crossval.hpp"
 #include "report.hpp"
 
 namespace {
 
 void usage(std::ostream& out) {
   out << "usage: hammer-eval <folder|file>... [--json out.json] [--svg out.svg]\n"
-         "                   [--svg-recording NAME] [--threads N]\n"
+         "                   [--svg-recording NAME] [--threads N] [--models FILE]\n"
+         "       hammer-eval <folder|file>... --cross-validate subject [--json out.json] [--threads N]\n"
          "  <folder|file>     MSRC-12 .csv recordings (each with its .tagstream beside it) or\n"
          "                    PRECOG 2016 .csv files, or folders of them (any mix)\n"
          "  --json out.json   also write the figures as JSON\n"
          "  --svg out.svg     also write a timeline of one recording (the first evaluated)\n"
          "  --svg-recording NAME  draw the recording whose path ends with NAME instead\n"
-         "  --threads N       recordings evaluated in parallel (default 1; results do not change)\n";
+         "  --threads N       recordings (or folds) evaluated in parallel (default 1; results do not "
+         "change)\n"
+         "  --models FILE     also run the learned pairs of FILE (hammer-train), additive and probabilistic\n"
+         "  --cross-validate subject\n"
+         "                    leave-one-subject-out (PRECOG: person): each fold learns pairs and chooses\n"
+         "                    decision parameters on the other subjects only; reports per fold and pooled\n"
+         "                    figures, hand-built baseline beside learned additive and probabilistic\n"
+         "exit status: 0 if a recording was evaluated, 1 if none was or a file could not be written,\n"
+         "             2 on a usage error\n";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> inputs;
-  std::string jsonPath, svgPath;
+  std::string jsonPath, svgPath, modelsPath, crossValidate;
   HAMMER::eval::RunOptions options;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -52,6 +67,14 @@ int main(int argc, char** argv) {
       if (!value("a file name", svgPath)) return 2;
     } else if (a == "--svg-recording") {
       if (!value("a recording name", options.timelineRecording)) return 2;
+    } else if (a == "--models") {
+      if (!value("a model file", modelsPath)) return 2;
+    } else if (a == "--cross-validate") {
+      if (!value("'subject'", crossValidate)) return 2;
+      if (crossValidate != "subject") {
+        std::cerr << "hammer-eval: --cross-validate takes 'subject', got '" << crossValidate << "'\n";
+        return 2;
+      }
     } else if (a == "--threads") {
       std::string v;
       if (!value("a number", v)) return 2;
@@ -78,6 +101,43 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  if (!crossValidate.empty()) {
+    if (!modelsPath.empty() || !svgPath.empty()) {
+      std::cerr << "hammer-eval: --cross-validate learns its own models in every fold; it takes neither "
+                   "--models nor --svg\n";
+      return 2;
+    }
+    HAMMER::eval::CrossValidationRun run;
+    try {
+      run = HAMMER::eval::crossValidate(inputs, options);
+    } catch (const HAMMER::Error& e) {
+      std::cerr << "hammer-eval: " << e.what() << "\n";
+      return 1;
+    }
+    HAMMER::eval::writeCrossValidationText(std::cout, run);
+    for (const HAMMER::eval::SkippedFile& s : run.skipped) {
+      std::cerr << "hammer-eval: skipped " << s.path << ": " << s.reason << "\n";
+    }
+    int status = run.msrc12.empty() && run.precog.empty() ? 1 : 0;
+    if (!jsonPath.empty()) {
+      std::ofstream out(jsonPath);
+      HAMMER::eval::writeCrossValidationJson(out, run);
+      if (!out) {
+        std::cerr << "hammer-eval: cannot write " << jsonPath << "\n";
+        status = 1;
+      }
+    }
+    return status;
+  }
+  if (!modelsPath.empty()) {
+    try {
+      options.models = std::make_shared<HAMMER::learned::ModelSet>(HAMMER::learned::readModelSet(modelsPath));
+      options.modelsPath = modelsPath;
+    } catch (const HAMMER::Error& e) {
+      std::cerr << "hammer-eval: " << e.what() << "\n";
+      return 1;
+    }
+  }
   const HAMMER::eval::RunReport report = HAMMER::eval::evaluate(inputs, options);
   HAMMER::eval::writeText(std::cout, report);
   for (const HAMMER::eval::SkippedFile& s : report.skipped) {

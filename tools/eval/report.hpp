@@ -6,8 +6,11 @@
 #include <cstddef>
 #include <iosfwd>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include <hammer/learned/model_file.hpp>
 
 #include "gestures.hpp"
 #include "metrics.hpp"
@@ -37,6 +40,13 @@ struct RecordingSummary {
   std::size_t matchedLoose = 0;  ///< items matched at ±30 frames
 };
 
+/** Scores at both tolerances. */
+struct Scores {
+  Evaluation tight;  ///< ±10 frames
+  Evaluation loose;  ///< ±30 frames
+  void merge(const Scores& o);
+};
+
 /** Results for all recordings of one format. */
 struct DatasetReport {
   GestureSet set;
@@ -52,6 +62,10 @@ struct DatasetReport {
    */
   std::map<std::pair<int, int>, std::size_t> eventContexts;
   std::vector<RecordingSummary> recordings;
+  /** With RunOptions::models: the learned pairs on the same recordings, in both confidence modes. */
+  bool haveLearned = false;
+  Scores learnedAdditive;
+  Scores learnedProbabilistic;
 };
 
 /** What one recording looked like, kept for the SVG timeline. */
@@ -67,6 +81,7 @@ struct RunReport {
   DatasetReport msrc12;
   DatasetReport precog;
   std::vector<SkippedFile> skipped;
+  std::string modelsPath;  ///< RunOptions::modelsPath
   /** Set if a recording was evaluated: the one chosen for the timeline. */
   bool haveTimeline = false;
   TimelineData timeline;
@@ -80,6 +95,10 @@ struct RunOptions {
   std::size_t threads = 1;
   /** File name (or its end) of the recording drawn in the timeline; empty = the first. */
   std::string timelineRecording;
+  /** Learned pairs (hammer-train) run beside the hand-built ones; null: none. */
+  std::shared_ptr<const learned::ModelSet> models;
+  /** Where they were read from (for the report). */
+  std::string modelsPath;
 };
 
 /**
@@ -93,6 +112,17 @@ struct RunOptions {
  * Results do not depend on RunOptions::threads.
  */
 RunReport evaluate(const std::vector<std::string>& inputs, const RunOptions& options = RunOptions());
+
+/**
+ * The recordings named by @p inputs: files as given, folders expanded to
+ * their `.csv` files in name order. Missing inputs, empty folders and
+ * `.tagstream` files without their `.csv` are added to @p skipped.
+ */
+std::vector<std::string> listRecordings(const std::vector<std::string>& inputs,
+                                        std::vector<SkippedFile>& skipped);
+
+/** Duration of a recording whose used frames have @p times (s; 1/30 s for a single frame). */
+double durationOf(const std::vector<double>& times);
 
 /** The human-readable report. */
 void writeText(std::ostream& out, const RunReport& report);

@@ -1,0 +1,438 @@
+#include <hammer/learned/model_file.hpp>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <istream>
+#include <ostream>
+#include <sstream>
+
+#include <hammer/skeleton/angles.hpp>
+#include <hammer/skeleton/features.hpp>
+
+namespace HAMMER {
+namespace learned {
+
+const std::vector<Feature>& defaultFeatures() {
+  using namespace skeleton;
+  static const std::vector<Feature> features = {{kLeftHandForward, FeatureKind::Length},
+                                                {kLeftHandAboveShoulder, FeatureKind::Length},
+                                                {kLeftHandOut, FeatureKind::Length},
+                                                {kRightHandForward, FeatureKind::Length},
+                                                {kRightHandAboveShoulder, FeatureKind::Length},
+                                                {kRightHandOut, FeatureKind::Length},
+                                                {kLeftHandAboveHead, FeatureKind::Length},
+                                                {kRightHandAboveHead, FeatureKind::Length},
+                                                {kHandDistance, FeatureKind::Length},
+                                                {kLeftHandOppositeShoulderDistance, FeatureKind::Length},
+                                                {kRightHandOppositeShoulderDistance, FeatureKind::Length},
+                                                {kLeftHandForwardVelocity, FeatureKind::Velocity},
+                                                {kLeftHandUpVelocity, FeatureKind::Velocity},
+                                                {kLeftHandOutVelocity, FeatureKind::Velocity},
+                                                {kRightHandForwardVelocity, FeatureKind::Velocity},
+                                                {kRightHandUpVelocity, FeatureKind::Velocity},
+                                                {kRightHandOutVelocity, FeatureKind::Velocity},
+                                                {kLeftElbow, FeatureKind::Angle},
+                                                {kRightElbow, FeatureKind::Angle}};
+  return features;
+}
+
+const char* featureKindName(FeatureKind kind) {
+  switch (kind) {
+    case FeatureKind::Length:
+      return "length";
+    case FeatureKind::Velocity:
+      return "velocity";
+    case FeatureKind::Angle:
+      return "angle";
+  }
+  return "length";
+}
+
+namespace {
+
+void checkGaussian(const Gaussian& g, std::size_t dims, const std::string& what) {
+  if (g.mean.size() != dims || g.variance.size() != dims) {
+    throw UsageError(what + ": " + std::to_string(g.mean.size()) + " means and " +
+                     std::to_string(g.variance.size()) + " variances for " + std::to_string(dims) +
+                     " features");
+  }
+  for (std::size_t d = 0; d < dims; ++d) {
+    if (!std::isfinite(g.mean[d]) || !std::isfinite(g.variance[d]) || !(g.variance[d] > 0)) {
+      throw UsageError(what + ": feature " + std::to_string(d) + " needs a finite mean and a variance > 0");
+    }
+  }
+}
+
+bool probability(double p) { return std::isfinite(p) && p >= 0 && p <= 1; }
+
+}  // namespace
+
+void validate(const ModelSet& m) {
+  const std::size_t dims = m.features.size();
+  if (dims == 0) throw UsageError("model set: no feature");
+  if (!(m.framePeriod > 0) || !std::isfinite(m.framePeriod))
+    throw UsageError("model set: frame_period must be > 0");
+  if (m.velocityFrames == 0) throw UsageError("model set: velocity_frames must be >= 1");
+  const DecisionParameters& d = m.decision;
+  if (!probability(d.switchProbability) || !(d.temperature > 0) || !probability(d.posteriorOn) ||
+      !probability(d.posteriorOff) || d.posteriorOff > d.posteriorOn || !probability(d.leak) || d.leak >= 1 ||
+      !(d.additiveOff <= d.additiveOn)) {
+    throw UsageError("model set: decision parameters out of range (see docs/learning.md)");
+  }
+  if (m.null.components.empty() || m.null.weights.size() != m.null.components.size()) {
+    throw UsageError("null model '" + m.null.name + "': needs as many weights as components (>= 1)");
+  }
+  double sum = 0;
+  for (std::size_t c = 0; c < m.null.components.size(); ++c) {
+    if (!(m.null.weights[c] > 0) || !std::isfinite(m.null.weights[c])) {
+      throw UsageError("null model '" + m.null.name + "': weights must be > 0");
+    }
+    sum += m.null.weights[c];
+    checkGaussian(m.null.components[c], dims,
+                  "null model '" + m.null.name + "' component " + std::to_string(c));
+  }
+  if (std::abs(sum - 1.0) > 1e-6) throw UsageError("null model '" + m.null.name + "': weights must sum to 1");
+  if (m.gestures.empty()) throw UsageError("model set: no gesture");
+  for (const GestureTemplate& g : m.gestures) {
+    const std::string what = "gesture '" + g.name + "'";
+    if (g.name.empty() || g.name.find_first_of("\"\n\r") != std::string::npos) {
+      throw UsageError("model set: a gesture name must be non-empty, without quotes or line breaks");
+    }
+    if (g.name == m.null.name) throw UsageError(what + ": same name as the null model");
+    if (g.states.size() < 2) throw UsageError(what + ": needs at least 2 states");
+    if (!probability(g.actionPhase)) throw UsageError(what + ": action_phase must lie in [0, 1]");
+    if (!probability(g.restart) || !probability(g.stay) || !probability(g.next) || !probability(g.skip) ||
+        std::abs(g.stay + g.next + g.skip - 1.0) > 1e-6) {
+      throw UsageError(what + ": transitions must be probabilities summing to 1");
+    }
+    for (std::size_t k = 0; k < g.states.size(); ++k)
+      checkGaussian(g.states[k], dims, what + " state " + std::to_string(k));
+    for (const GestureTemplate& o : m.gestures) {
+      if (&o != &g && o.name == g.name) throw UsageError(what + ": two gestures with this name");
+    }
+  }
+}
+
+// ------------------------------------------------------------------ reading
+
+namespace {
+
+// One line split into tokens, each with its 1-based column; "..." is one token.
+struct Token {
+  std::string text;
+  std::size_t column;
+};
+
+class Reader {
+ public:
+  Reader(std::istream& in, const std::string& name) : in_(in), name_(name) {}
+
+  // Next non-empty, non-comment line; false at the end. Comments are kept.
+  bool nextLine() {
+    std::string line;
+    while (std::getline(in_, line)) {
+      ++line_;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      std::size_t i = 0;
+      while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+      if (i == line.size()) continue;
+      if (line[i] == '#') {
+        comments_.push_back(line.substr(std::min(line.size(), i + 2)));
+        continue;
+      }
+      tokens_.clear();
+      next_ = 0;
+      while (i < line.size()) {
+        if (line[i] == ' ' || line[i] == '\t') {
+          ++i;
+          continue;
+        }
+        const std::size_t start = i;
+        if (line[i] == '"') {
+          const std::size_t close = line.find('"', i + 1);
+          if (close == std::string::npos) fail(start + 1, "unterminated quoted name");
+          tokens_.push_back({line.substr(i + 1, close - i - 1), start + 1});
+          i = close + 1;
+        } else {
+          while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+          tokens_.push_back({line.substr(start, i - start), start + 1});
+        }
+      }
+      return true;
+    }
+    return false;
+  }
+
+  [[noreturn]] void fail(std::size_t column, const std::string& message) const {
+    throw ParseError(name_, line_, column, message);
+  }
+  std::size_t column() const { return next_ < tokens_.size() ? tokens_[next_].column : endColumn(); }
+  std::size_t endColumn() const {
+    return tokens_.empty() ? 1 : tokens_.back().column + tokens_.back().text.size();
+  }
+
+  const std::string& word(const char* what) {
+    if (next_ >= tokens_.size()) fail(endColumn(), std::string("expected ") + what);
+    return tokens_[next_++].text;
+  }
+  void keyword(const char* k) {
+    const std::size_t c = column();
+    if (word(k) != k) fail(c, std::string("expected '") + k + "'");
+  }
+  double number(const char* what) {
+    const std::size_t c = column();
+    const std::string& w = word(what);
+    double v = 0;
+    const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
+    if (r.ec != std::errc() || r.ptr != w.data() + w.size() || !std::isfinite(v)) {
+      fail(c, std::string("expected ") + what + ", got '" + w + "'");
+    }
+    return v;
+  }
+  long integer(const char* what, long lo, long hi) {
+    const std::size_t c = column();
+    const std::string& w = word(what);
+    long v = 0;
+    const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
+    if (r.ec != std::errc() || r.ptr != w.data() + w.size() || v < lo || v > hi) {
+      fail(c, std::string("expected ") + what + " (" + std::to_string(lo) + " to " + std::to_string(hi) +
+                  "), got '" + w + "'");
+    }
+    return v;
+  }
+  void endOfLine() {
+    if (next_ < tokens_.size()) fail(tokens_[next_].column, "unexpected '" + tokens_[next_].text + "'");
+  }
+  void needLine(const char* what) {
+    if (!nextLine()) fail(0, std::string("unexpected end of file, expected ") + what);
+  }
+  const std::string& peek() const {
+    static const std::string none;
+    return next_ < tokens_.size() ? tokens_[next_].text : none;
+  }
+  std::vector<std::string>& comments() { return comments_; }
+  std::size_t line() const { return line_; }
+
+ private:
+  std::istream& in_;
+  std::string name_;
+  std::size_t line_ = 0;
+  std::vector<Token> tokens_;
+  std::size_t next_ = 0;
+  std::vector<std::string> comments_;
+};
+
+std::vector<double> numbers(Reader& r, std::size_t n, const char* what) {
+  std::vector<double> v(n);
+  for (double& x : v) x = r.number(what);
+  return v;
+}
+
+Gaussian readGaussian(Reader& r, std::size_t dims) {
+  Gaussian g;
+  r.keyword("mean");
+  g.mean = numbers(r, dims, "a mean");
+  const std::size_t c = r.column();
+  r.keyword("variance");
+  g.variance = numbers(r, dims, "a variance");
+  for (double v : g.variance) {
+    if (!(v > 0)) r.fail(c, "variances must be > 0");
+  }
+  r.endOfLine();
+  return g;
+}
+
+}  // namespace
+
+ModelSet readModelSet(std::istream& in, const std::string& name) {
+  Reader r(in, name);
+  ModelSet m;
+  if (!r.nextLine()) r.fail(0, "empty model file");
+  r.keyword("hammer-gesture-models");
+  const std::size_t vc = r.column();
+  const long version = r.integer("a version", 0, 1000000);
+  if (version != kModelFileVersion) {
+    r.fail(vc, "model file version " + std::to_string(version) + " is not supported (this library reads " +
+                   std::to_string(kModelFileVersion) + ")");
+  }
+  r.endOfLine();
+  r.needLine("frame_period");
+  r.keyword("frame_period");
+  m.framePeriod = r.number("seconds per frame");
+  if (!(m.framePeriod > 0)) r.fail(r.endColumn(), "frame_period must be > 0");
+  r.endOfLine();
+  r.needLine("velocity_frames");
+  r.keyword("velocity_frames");
+  m.velocityFrames = std::size_t(r.integer("a frame count", 1, 1000));
+  r.endOfLine();
+  r.needLine("features");
+  r.keyword("features");
+  const std::size_t dims = std::size_t(r.integer("a feature count", 1, 1000));
+  r.endOfLine();
+  for (std::size_t d = 0; d < dims; ++d) {
+    r.needLine("feature");
+    r.keyword("feature");
+    Feature f;
+    f.aspect = r.word("an aspect name");
+    const std::size_t kc = r.column();
+    const std::string kind = r.word("length, velocity or angle");
+    if (kind == "length")
+      f.kind = FeatureKind::Length;
+    else if (kind == "velocity")
+      f.kind = FeatureKind::Velocity;
+    else if (kind == "angle")
+      f.kind = FeatureKind::Angle;
+    else
+      r.fail(kc, "expected length, velocity or angle, got '" + kind + "'");
+    r.endOfLine();
+    m.features.push_back(f);
+  }
+  r.needLine("decision");
+  r.keyword("decision");
+  DecisionParameters& d = m.decision;
+  d.switchProbability = r.number("a switch probability");
+  d.temperature = r.number("a temperature");
+  d.posteriorOn = r.number("a posterior firing level");
+  d.posteriorOff = r.number("a posterior re-arming level");
+  d.leak = r.number("a leak");
+  d.additiveOn = r.number("an additive firing level");
+  d.additiveOff = r.number("an additive re-arming level");
+  d.refractoryFrames = std::size_t(r.integer("a refractory frame count", 0, 100000));
+  r.endOfLine();
+
+  r.needLine("null");
+  r.keyword("null");
+  m.null.name = r.word("a name");
+  r.keyword("components");
+  const std::size_t components = std::size_t(r.integer("a component count", 1, 10000));
+  r.keyword("frames");
+  m.null.frames = std::size_t(r.integer("a frame count", 0, 2000000000));
+  r.endOfLine();
+  for (std::size_t c = 0; c < components; ++c) {
+    r.needLine("component");
+    r.keyword("component");
+    const std::size_t wc = r.column();
+    const double w = r.number("a weight");
+    if (!(w > 0)) r.fail(wc, "weights must be > 0");
+    m.null.weights.push_back(w);
+    m.null.components.push_back(readGaussian(r, dims));
+  }
+  while (r.nextLine()) {
+    const std::size_t line = r.line();
+    r.keyword("gesture");
+    GestureTemplate g;
+    g.label = int(r.integer("a label", -1000000, 1000000));
+    g.name = r.word("a name");
+    r.keyword("states");
+    const std::size_t states = std::size_t(r.integer("a state count", 2, 10000));
+    r.keyword("instances");
+    g.instances = std::size_t(r.integer("an instance count", 0, 2000000000));
+    r.keyword("action_phase");
+    g.actionPhase = r.number("a phase");
+    r.keyword("duration_frames");
+    g.durationFrames = r.number("a frame count");
+    r.keyword("reported");
+    g.reported = r.integer("0 or 1", 0, 1) == 1;
+    r.endOfLine();
+    r.needLine("transitions");
+    r.keyword("transitions");
+    g.stay = r.number("a probability");
+    g.next = r.number("a probability");
+    g.skip = r.number("a probability");
+    g.restart = r.number("a probability");
+    r.endOfLine();
+    for (std::size_t k = 0; k < states; ++k) {
+      r.needLine("state");
+      r.keyword("state");
+      g.states.push_back(readGaussian(r, dims));
+    }
+    r.needLine("end");
+    r.keyword("end");
+    r.endOfLine();
+    m.gestures.push_back(std::move(g));
+    try {
+      // Checks this gesture now, so that an error names its lines.
+      for (const GestureTemplate& o : m.gestures) {
+        if (&o != &m.gestures.back() && o.name == m.gestures.back().name) {
+          throw UsageError("two gestures named '" + o.name + "'");
+        }
+      }
+    } catch (const UsageError& e) {
+      throw ParseError(name, line, 1, e.what());
+    }
+  }
+  m.comments = std::move(r.comments());
+  try {
+    validate(m);
+  } catch (const UsageError& e) {
+    throw ParseError(name, 0, 0, e.what());
+  }
+  return m;
+}
+
+ModelSet readModelSet(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ParseError(path, 0, 0, "cannot open the model file");
+  return readModelSet(in, path);
+}
+
+// ------------------------------------------------------------------ writing
+
+namespace {
+
+void writeGaussian(std::ostream& out, const Gaussian& g) {
+  out << "mean";
+  for (double v : g.mean) out << ' ' << v;
+  out << " variance";
+  for (double v : g.variance) out << ' ' << v;
+  out << '\n';
+}
+
+}  // namespace
+
+void writeModelSet(std::ostream& out, const ModelSet& m) {
+  validate(m);
+  std::ostringstream s;
+  s << std::setprecision(9);
+  s << "hammer-gesture-models " << kModelFileVersion << '\n';
+  for (const std::string& c : m.comments) s << "# " << c << '\n';
+  s << "frame_period " << m.framePeriod << '\n';
+  s << "velocity_frames " << m.velocityFrames << '\n';
+  s << "features " << m.features.size() << '\n';
+  for (const Feature& f : m.features) s << "feature " << f.aspect << ' ' << featureKindName(f.kind) << '\n';
+  const DecisionParameters& d = m.decision;
+  s << "decision " << d.switchProbability << ' ' << d.temperature << ' ' << d.posteriorOn << ' '
+    << d.posteriorOff << ' ' << d.leak << ' ' << d.additiveOn << ' ' << d.additiveOff << ' '
+    << d.refractoryFrames << '\n';
+  s << "null \"" << m.null.name << "\" components " << m.null.components.size() << " frames " << m.null.frames
+    << '\n';
+  for (std::size_t c = 0; c < m.null.components.size(); ++c) {
+    s << "component " << m.null.weights[c] << ' ';
+    writeGaussian(s, m.null.components[c]);
+  }
+  for (const GestureTemplate& g : m.gestures) {
+    s << "gesture " << g.label << " \"" << g.name << "\" states " << g.states.size() << " instances "
+      << g.instances << " action_phase " << g.actionPhase << " duration_frames " << g.durationFrames
+      << " reported " << (g.reported ? 1 : 0) << '\n';
+    s << "transitions " << g.stay << ' ' << g.next << ' ' << g.skip << ' ' << g.restart << '\n';
+    for (const Gaussian& st : g.states) {
+      s << "state ";
+      writeGaussian(s, st);
+    }
+    s << "end\n";
+  }
+  out << s.str();
+}
+
+void writeModelSet(const std::string& path, const ModelSet& models) {
+  std::ofstream out(path);
+  if (!out) throw Error("cannot write the model file " + path);
+  writeModelSet(out, models);
+  out.flush();
+  if (!out) throw Error("cannot write the model file " + path);
+}
+
+}  // namespace learned
+}  // namespace HAMMER

@@ -1,0 +1,317 @@
+#include <hammer/learned/training.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <memory>
+
+#include <hammer/learned/pairs.hpp>
+#include <hammer/skeleton/readers.hpp>
+
+namespace HAMMER {
+namespace learned {
+
+namespace fs = std::filesystem;
+
+int CsvLabels::numberOf(const std::string& text) {
+  auto it = numbers.find(text);
+  if (it != numbers.end()) return it->second;
+  int v = 0;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (r.ec != std::errc() || r.ptr != text.data() + text.size()) {
+    v = 1;
+    for (const auto& kv : numbers) v = std::max(v, kv.second + 1);
+  }
+  numbers[text] = v;
+  return v;
+}
+
+std::string CsvLabels::nameOf(int number) const {
+  for (const auto& kv : numbers) {
+    if (kv.second == number) return kv.first;
+  }
+  return std::to_string(number);
+}
+
+bool isNullLabel(const std::string& text) {
+  return text.empty() || text == "0" || text == "none" || text == "rest" || text == "null";
+}
+
+namespace {
+
+// Maximal runs of one non-null label: instances spanning the run, action
+// point in its middle.
+void segmentInstances(Demonstration& d) {
+  std::size_t i = 0;
+  const std::vector<int>& l = d.frameLabels;
+  while (i < l.size()) {
+    std::size_t j = i;
+    while (j < l.size() && l[j] == l[i]) ++j;
+    if (l[i] != 0) d.instances.push_back({l[i], i, (i + j - 1) / 2, j - 1});
+    i = j;
+  }
+}
+
+}  // namespace
+
+Demonstration loadDemonstration(const std::string& path, const TrainOptions& options, CsvLabels& labels) {
+  Demonstration d;
+  d.path = path;
+  std::unique_ptr<skeleton::SkeletonReader> reader = skeleton::openRecording(path);
+  std::vector<skeleton::Tag> tags;
+  auto* csv = dynamic_cast<skeleton::CsvSkeletonReader*>(reader.get());
+  int labelColumn = -1;
+  if (dynamic_cast<skeleton::Msrc12Reader*>(reader.get()) != nullptr) {
+    d.format = DemonstrationFormat::Msrc12;
+    const fs::path tagPath = fs::path(path).replace_extension(".tagstream");
+    if (!fs::exists(tagPath))
+      throw UsageError(path + ": no labels (" + tagPath.string() + " does not exist)");
+    tags = skeleton::readTagstream(tagPath.string());
+  } else if (csv != nullptr) {
+    d.format = DemonstrationFormat::Csv;
+    const std::vector<std::string>& cols = csv->extraColumns();
+    const auto it = std::find(cols.begin(), cols.end(), "label");
+    if (it == cols.end()) throw UsageError(path + ": no labels (the CSV has no 'label' column)");
+    labelColumn = int(it - cols.begin());
+  } else {
+    d.format = DemonstrationFormat::Precog;
+  }
+  StateBuilder builder(options.velocityFrames);
+  skeleton::Skeleton frame;
+  std::vector<double> x;
+  std::vector<double> times;
+  while (reader->next(frame)) {
+    State::Ptr state;
+    try {
+      state = builder.next(frame);
+    } catch (const skeleton::MissingJointError&) {
+      ++d.skippedFrames;
+      continue;
+    }
+    featureVector(*state, options.features, x);
+    d.features.push_back(x);
+    d.frames.push_back(frame);
+    times.push_back(frame.time);
+    if (d.format == DemonstrationFormat::Precog) d.frameLabels.push_back(frame.label);
+    if (d.format == DemonstrationFormat::Csv) {
+      const std::string& text = csv->extraValues()[std::size_t(labelColumn)];
+      d.frameLabels.push_back(isNullLabel(text) ? 0 : labels.numberOf(text));
+    }
+  }
+  d.skippedFrames += reader->skippedFrames();
+  if (d.format == DemonstrationFormat::Msrc12) {
+    const std::size_t before = std::size_t(std::lround(options.approachSeconds / options.framePeriod));
+    const std::size_t after = std::size_t(std::lround(options.afterSeconds / options.framePeriod));
+    for (const skeleton::Tag& tag : tags) {
+      if (times.empty()) break;
+      const double t = double(tag.timeUs) / 1e6;
+      auto it = std::lower_bound(times.begin(), times.end(), t);
+      std::size_t i = std::size_t(it - times.begin());
+      if (i == times.size() || (i > 0 && t - times[i - 1] <= times[i] - t)) --i;
+      d.instances.push_back(
+          {tag.gesture, i > before ? i - before : 0, i, std::min(times.size() - 1, i + after)});
+    }
+  } else {
+    segmentInstances(d);
+  }
+  return d;
+}
+
+std::map<int, std::size_t> instanceCounts(const std::vector<const Demonstration*>& demonstrations) {
+  std::map<int, std::size_t> counts;
+  for (const Demonstration* d : demonstrations) {
+    for (const Instance& i : d->instances) ++counts[i.label];
+  }
+  return counts;
+}
+
+namespace {
+
+struct Moments {
+  std::vector<double> sum, sumSq;
+  double n = 0;
+  explicit Moments(std::size_t dims = 0) : sum(dims, 0.0), sumSq(dims, 0.0) {}
+  void add(const std::vector<double>& x) {
+    for (std::size_t d = 0; d < x.size(); ++d) {
+      sum[d] += x[d];
+      sumSq[d] += x[d] * x[d];
+    }
+    n += 1;
+  }
+  Gaussian gaussian(const std::vector<double>& floor) const {
+    Gaussian g;
+    for (std::size_t d = 0; d < sum.size(); ++d) {
+      const double m = n > 0 ? sum[d] / n : 0.0;
+      const double v = n > 1 ? std::max(0.0, sumSq[d] / n - m * m) : 0.0;
+      g.mean.push_back(m);
+      g.variance.push_back(std::max(v, floor[d]));
+    }
+    return g;
+  }
+};
+
+// k-means with distances in units of each feature's overall standard
+// deviation; deterministic (initial centres evenly spaced through the frames).
+NullModel kMeansNull(const std::vector<const std::vector<double>*>& frames, std::size_t k,
+                     const std::vector<double>& overallVar, const std::vector<double>& floor) {
+  const std::size_t dims = overallVar.size();
+  k = std::max<std::size_t>(1, std::min(k, frames.size()));
+  std::vector<std::vector<double>> centres;
+  for (std::size_t c = 0; c < k; ++c) centres.push_back(*frames[(2 * c + 1) * frames.size() / (2 * k)]);
+  std::vector<std::size_t> assign(frames.size(), 0);
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    bool changed = false;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      double best = std::numeric_limits<double>::infinity();
+      std::size_t arg = 0;
+      for (std::size_t c = 0; c < k; ++c) {
+        double q = 0;
+        for (std::size_t d = 0; d < dims; ++d) {
+          const double e = (*frames[i])[d] - centres[c][d];
+          q += e * e / overallVar[d];
+        }
+        if (q < best) {
+          best = q;
+          arg = c;
+        }
+      }
+      if (assign[i] != arg || iteration == 0) changed = true;
+      assign[i] = arg;
+    }
+    std::vector<Moments> m(k, Moments(dims));
+    for (std::size_t i = 0; i < frames.size(); ++i) m[assign[i]].add(*frames[i]);
+    for (std::size_t c = 0; c < k; ++c) {
+      if (m[c].n > 0) centres[c] = m[c].gaussian(floor).mean;
+    }
+    if (!changed) break;
+  }
+  std::vector<Moments> m(k, Moments(dims));
+  for (std::size_t i = 0; i < frames.size(); ++i) m[assign[i]].add(*frames[i]);
+  NullModel null;
+  null.frames = frames.size();
+  for (std::size_t c = 0; c < k; ++c) {
+    if (m[c].n < 1) continue;
+    null.weights.push_back(m[c].n / double(frames.size()));
+    null.components.push_back(m[c].gaussian(floor));
+  }
+  return null;
+}
+
+}  // namespace
+
+ModelSet train(const std::vector<const Demonstration*>& demonstrations,
+               const std::vector<GestureSpec>& gestures, const TrainOptions& options) {
+  const std::size_t dims = options.features.size();
+  if (dims == 0) throw UsageError("train: no feature");
+  if (gestures.empty()) throw UsageError("train: no gesture to learn");
+  if (!(options.framesPerState > 0)) throw UsageError("train: framesPerState must be > 0");
+  Moments overall(dims);
+  for (const Demonstration* d : demonstrations) {
+    for (const std::vector<double>& x : d->features) {
+      if (x.size() != dims) throw UsageError("train: " + d->path + " has feature vectors of another size");
+      overall.add(x);
+    }
+  }
+  if (overall.n < 2) throw UsageError("train: the demonstrations hold fewer than two usable frames");
+  std::vector<double> overallVar(dims), floor(dims);
+  for (std::size_t d = 0; d < dims; ++d) {
+    const double m = overall.sum[d] / overall.n;
+    overallVar[d] = std::max(1e-9, overall.sumSq[d] / overall.n - m * m);
+    floor[d] = std::max(1e-9, options.varianceFloor * overallVar[d]);
+  }
+
+  ModelSet set;
+  set.framePeriod = options.framePeriod;
+  set.velocityFrames = options.velocityFrames;
+  set.features = options.features;
+  set.decision = options.decision;
+  for (const GestureSpec& spec : gestures) {
+    std::vector<std::pair<const Demonstration*, const Instance*>> instances;
+    std::vector<double> lengths;
+    for (const Demonstration* d : demonstrations) {
+      for (const Instance& i : d->instances) {
+        if (i.label != spec.label) continue;
+        instances.emplace_back(d, &i);
+        lengths.push_back(double(i.last - i.first + 1));
+      }
+    }
+    if (instances.empty()) {
+      throw UsageError("train: no demonstration of gesture " + std::to_string(spec.label) + " '" + spec.name +
+                       "'");
+    }
+    std::vector<double> sorted = lengths;
+    std::sort(sorted.begin(), sorted.end());
+    const double median = sorted[sorted.size() / 2];
+    const std::size_t K =
+        std::max(options.minStates,
+                 std::min(options.maxStates, std::size_t(std::lround(median / options.framesPerState))));
+    std::vector<Moments> states(K, Moments(dims));
+    double phase = 0, meanLength = 0;
+    for (const auto& di : instances) {
+      const Instance& i = *di.second;
+      const std::size_t L = i.last - i.first + 1;
+      for (std::size_t f = i.first; f <= i.last; ++f)
+        states[(f - i.first) * K / L].add(di.first->features[f]);
+      phase += (double(i.action - i.first) + 0.5) / double(L);
+      meanLength += double(L);
+    }
+    GestureTemplate g;
+    g.name = spec.name;
+    g.label = spec.label;
+    g.reported = spec.reported;
+    g.instances = instances.size();
+    g.actionPhase = phase / double(instances.size());
+    g.durationFrames = meanLength / double(instances.size());
+    for (std::size_t k = 0; k < K; ++k) {
+      if (states[k].n < 1) {
+        // A state no window reached (windows shorter than K frames): borrow its neighbour.
+        states[k] = k > 0 ? states[k - 1] : states[k];
+      }
+      g.states.push_back(states[k].gaussian(floor));
+    }
+    for (std::size_t k = 1; k < K; ++k) {
+      if (states[k].n < 1) g.states[k] = g.states[k - 1];
+    }
+    // Frames per state at the demonstrations' mean speed; stay, next and skip
+    // so that the mean advance is one state per that many frames, with room
+    // for attempts up to about twice as fast or as slow.
+    const double framesPerState = std::max(1.0, g.durationFrames / double(K));
+    g.stay = std::min(0.95, std::max(0.05, 1.0 - 1.0 / (1.2 * framesPerState)));
+    g.next = (1.0 - g.stay) * 0.8;
+    g.skip = 1.0 - g.stay - g.next;
+    g.restart = options.restart;
+    set.gestures.push_back(std::move(g));
+  }
+
+  // Null frames: in no instance window of any learned gesture.
+  std::vector<const std::vector<double>*> nullFrames;
+  for (const Demonstration* d : demonstrations) {
+    std::vector<bool> inside(d->features.size(), false);
+    for (const Instance& i : d->instances) {
+      const bool learned = std::any_of(gestures.begin(), gestures.end(),
+                                       [&](const GestureSpec& s) { return s.label == i.label; });
+      if (!learned) continue;
+      for (std::size_t f = i.first; f <= i.last && f < inside.size(); ++f) inside[f] = true;
+    }
+    for (std::size_t f = 0; f < inside.size(); ++f) {
+      if (!inside[f]) nullFrames.push_back(&d->features[f]);
+    }
+  }
+  if (nullFrames.empty())
+    throw UsageError("train: every frame belongs to a gesture; the null pair needs rest frames");
+  // At most 20000 frames for k-means, evenly spaced: the mixture does not need more.
+  if (nullFrames.size() > 20000) {
+    std::vector<const std::vector<double>*> kept;
+    for (std::size_t i = 0; i < 20000; ++i) kept.push_back(nullFrames[i * nullFrames.size() / 20000]);
+    nullFrames.swap(kept);
+  }
+  set.null = kMeansNull(nullFrames, options.nullComponents, overallVar, floor);
+  set.null.name = "rest";
+  validate(set);
+  return set;
+}
+
+}  // namespace learned
+}  // namespace HAMMER

@@ -1,0 +1,90 @@
+#pragma once
+/** @file
+ * Cross-validation by subject (hammer-eval --cross-validate subject).
+ *
+ * Every subject (MSRC-12: the `p<NN>` of the file name; PRECOG: the person
+ * `Y` of `SeqX_Y`) is held out once. In that fold everything learned or
+ * tuned sees only the other subjects:
+ * - the learned pairs are trained on the training subjects' recordings;
+ * - the decision parameters of each confidence mode (temperature and
+ *   posterior level; additive firing level) are chosen by an inner
+ *   leave-one-subject-out over the training subjects: train on all but one
+ *   of them, run on that one, score every grid point, keep the best
+ *   macro-F1 at ±10 frames;
+ * - then the held-out subject is run once with the models of all training
+ *   subjects and the chosen parameters.
+ * The hand-built pairs (gestures.hpp) learn nothing and run unchanged in
+ * every fold. Pooled figures add the held-out subjects' counts.
+ */
+#include <cstddef>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "learned_eval.hpp"
+#include "metrics.hpp"
+#include "report.hpp"
+
+namespace HAMMER {
+namespace eval {
+
+/** One held-out subject. */
+struct SubjectResult {
+  std::string subject;
+  std::size_t recordings = 0;
+  std::size_t frames = 0;
+  Scores baseline, additive, probabilistic;
+  LearnedDecision additiveChoice, probabilisticChoice;
+  double innerAdditiveF1 = 0, innerProbabilisticF1 = 0;  ///< best inner cross-validated figure
+  std::map<int, Anticipation> anticipation;
+};
+
+/** Cross-validation of one data set. */
+struct CrossValidation {
+  GestureSet set;  ///< the hand-built pairs (names, reported gestures)
+  std::vector<learned::GestureSpec> learnedGestures;
+  std::vector<SubjectResult> subjects;
+  Scores baseline, additive, probabilistic;  ///< pooled over the held-out subjects
+  std::map<int, Anticipation> anticipation;
+  bool empty() const { return subjects.empty(); }
+};
+
+/** The result of hammer-eval --cross-validate subject. */
+struct CrossValidationRun {
+  CrossValidation msrc12;
+  CrossValidation precog;
+  std::vector<SkippedFile> skipped;
+};
+
+/** The grid the inner cross-validation searches (fixed a priori). */
+std::vector<LearnedDecision> decisionGrid(LearnedMode mode);
+
+/** The subject of a recording, from its file name (see the file comment). */
+std::string subjectOf(const std::string& path);
+
+/**
+ * Runs the cross-validation over the recordings named by @p inputs (files
+ * or folders, as evaluate()). Folds run on RunOptions::threads threads;
+ * results do not depend on it.
+ */
+CrossValidationRun crossValidate(const std::vector<std::string>& inputs, const RunOptions& options);
+
+/**
+ * The decision parameters the inner cross-validation picks on @p demonstrations
+ * (at least two subjects), for hammer-train --tune as well.
+ * @param[out] bestF1 the inner macro-F1 of the choice, per mode
+ */
+void chooseDecision(const std::vector<const learned::Demonstration*>& demonstrations,
+                    const std::vector<learned::GestureSpec>& gestures, const learned::TrainOptions& options,
+                    const std::vector<int>& scoredLabels, LearnedDecision& additive,
+                    LearnedDecision& probabilistic, double* additiveF1 = nullptr,
+                    double* probabilisticF1 = nullptr);
+
+/** Text report of a cross-validation (docs/evaluation.md). */
+void writeCrossValidationText(std::ostream& out, const CrossValidationRun& run);
+/** The same as JSON. */
+void writeCrossValidationJson(std::ostream& out, const CrossValidationRun& run);
+
+}  // namespace eval
+}  // namespace HAMMER

@@ -1,0 +1,239 @@
+// Text and JSON reports of hammer-eval --cross-validate subject.
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+
+#include <hammer/version.hpp>
+
+#include "crossval.hpp"
+#include "util/format.hpp"
+
+namespace HAMMER {
+namespace eval {
+
+namespace {
+
+using namespace format;
+
+struct Spread {
+  double min = 0, max = 0, sd = 0, mean = 0;
+  std::string worst;
+};
+
+Spread spreadOf(const CrossValidation& cv, const Scores SubjectResult::*which) {
+  Spread s;
+  if (cv.subjects.empty()) return s;
+  s.min = 2;
+  s.max = -1;
+  for (const SubjectResult& r : cv.subjects) {
+    const double f = (r.*which).tight.macroF1();
+    s.mean += f;
+    if (f < s.min) {
+      s.min = f;
+      s.worst = r.subject;
+    }
+    s.max = std::max(s.max, f);
+  }
+  s.mean /= double(cv.subjects.size());
+  for (const SubjectResult& r : cv.subjects) {
+    const double d = (r.*which).tight.macroF1() - s.mean;
+    s.sd += d * d;
+  }
+  s.sd = std::sqrt(s.sd / double(cv.subjects.size()));
+  return s;
+}
+
+std::string median(const std::vector<double>& v) { return v.empty() ? "-" : fixed(percentile(v, 50), 0); }
+
+const char* const kModes[] = {"baseline (hand-built, additive)", "learned, additive",
+                              "learned, probabilistic"};
+const Scores SubjectResult::*const kSubjectScores[] = {&SubjectResult::baseline, &SubjectResult::additive,
+                                                       &SubjectResult::probabilistic};
+const Scores CrossValidation::*const kPooledScores[] = {
+    &CrossValidation::baseline, &CrossValidation::additive, &CrossValidation::probabilistic};
+
+std::string gestureLabel(const CrossValidation& cv, int g) {
+  for (const learned::GestureSpec& s : cv.learnedGestures) {
+    if (s.label == g) return s.name;
+  }
+  return std::to_string(g);
+}
+
+void writeSet(std::ostream& out, const CrossValidation& cv, const std::string& title,
+              const std::string& unit) {
+  std::size_t recordings = 0, frames = 0;
+  for (const SubjectResult& r : cv.subjects) {
+    recordings += r.recordings;
+    frames += r.frames;
+  }
+  out << "\n== " << title << ", leave-one-" << unit << "-out: " << cv.subjects.size() << " " << unit << "s, "
+      << recordings << " recordings, " << frames << " frames, " << cv.probabilistic.tight.items()
+      << " ground-truth items\n"
+      << "each fold learns the pairs on the other " << unit
+      << "s only and chooses the decision parameters by an inner leave-one-" << unit << "-out over them\n\n";
+  out << pad("pooled over held-out " + unit + "s", 34) << lpad("F1 333ms", 9) << lpad("F1 1s", 7)
+      << lpad("FP/min", 8) << lpad("lat med", 8) << lpad("p90", 6) << "   worst " << unit
+      << "      spread (min..max, sd)\n";
+  for (int m = 0; m < 3; ++m) {
+    const Scores& s = cv.*kPooledScores[m];
+    const Spread sp = spreadOf(cv, kSubjectScores[m]);
+    out << pad(kModes[m], 34) << lpad(fixed(s.tight.macroF1(), 3), 9) << lpad(fixed(s.loose.macroF1(), 3), 7)
+        << lpad(fixed(s.tight.falsePositivesPerMinute(), 2), 8) << lpad(median(s.tight.latenciesMs()), 8)
+        << lpad(s.tight.latenciesMs().empty() ? "-" : fixed(percentile(s.tight.latenciesMs(), 90), 0), 6)
+        << "   " << pad(sp.worst + " " + fixed(sp.min, 3), 18) << fixed(sp.min, 2) << ".." << fixed(sp.max, 2)
+        << ", sd " << fixed(sp.sd, 3) << "\n";
+  }
+  out << "\nper gesture, pooled, +-10 frames (333 ms): F1 (precision/recall), median latency ms\n";
+  out << pad("gesture", 30) << lpad("items", 6) << "   " << pad("baseline", 22) << pad("learned additive", 22)
+      << pad("learned probabilistic", 22) << "\n";
+  for (int g : cv.probabilistic.tight.gestures()) {
+    out << pad(gestureLabel(cv, g), 30) << lpad(std::to_string(cv.probabilistic.tight.score(g).items), 6)
+        << "   ";
+    for (int m = 0; m < 3; ++m) {
+      const Evaluation& e = (cv.*kPooledScores[m]).tight;
+      const GestureScore sc = e.score(g);
+      out << pad(fixed(sc.f1, 2) + " (" + fixed(sc.precision, 2) + "/" + fixed(sc.recall, 2) + ") " +
+                     median(e.latenciesMs(g)),
+                 22);
+    }
+    out << "\n";
+  }
+  out << "\nper held-out " << unit
+      << ": macro-F1 at +-10 frames, false positives per minute, chosen parameters\n";
+  out << pad(unit, 12) << lpad("rec", 4) << lpad("baseline", 10) << lpad("additive", 10)
+      << lpad("probab.", 10) << lpad("FP/min b/a/p", 18)
+      << "   additive on | probabilistic T, on   (inner F1 a/p)\n";
+  for (const SubjectResult& r : cv.subjects) {
+    out << pad(r.subject, 12) << lpad(std::to_string(r.recordings), 4);
+    for (int m = 0; m < 3; ++m) out << lpad(fixed((r.*kSubjectScores[m]).tight.macroF1(), 3), 10);
+    out << lpad(fixed(r.baseline.tight.falsePositivesPerMinute(), 1) + "/" +
+                    fixed(r.additive.tight.falsePositivesPerMinute(), 1) + "/" +
+                    fixed(r.probabilistic.tight.falsePositivesPerMinute(), 1),
+                18)
+        << "   " << fixed(r.additiveChoice.on, 2) << " | " << fixed(r.probabilisticChoice.temperature, 2)
+        << ", " << fixed(r.probabilisticChoice.on, 2) << "   (" << fixed(r.innerAdditiveF1, 3) << "/"
+        << fixed(r.innerProbabilisticF1, 3) << ")\n";
+  }
+  out << "\nanticipation (learned, probabilistic): does the right pair lead the posterior at the action "
+         "point, "
+         "and since how long without a break\n";
+  out << pad("gesture", 30) << lpad("items", 6) << lpad("led", 7) << lpad("lead med ms", 13) << lpad("p25", 7)
+      << lpad("p75", 7) << lpad("progress at action point (median)", 35) << "\n";
+  for (const auto& kv : cv.anticipation) {
+    const Anticipation& a = kv.second;
+    out << pad(gestureLabel(cv, kv.first), 30) << lpad(std::to_string(a.instances), 6)
+        << lpad(fixed(a.instances ? 100.0 * double(a.ledAtAction) / double(a.instances) : 0.0, 0) + "%", 7)
+        << lpad(median(a.leadMs), 13) << lpad(a.leadMs.empty() ? "-" : fixed(percentile(a.leadMs, 25), 0), 7)
+        << lpad(a.leadMs.empty() ? "-" : fixed(percentile(a.leadMs, 75), 0), 7)
+        << lpad(a.progressAtAction.empty() ? "-" : fixed(percentile(a.progressAtAction, 50), 2), 35) << "\n";
+  }
+}
+
+void jsonScores(std::ostream& out, const Evaluation& e, const CrossValidation& cv) {
+  out << "{\"macro_f1\": " << num(e.macroF1()) << ", \"macro_precision\": " << num(e.macroPrecision())
+      << ", \"macro_recall\": " << num(e.macroRecall()) << ", \"items\": " << e.items()
+      << ", \"true_positives\": " << e.truePositives() << ", \"false_positives\": " << e.falsePositives()
+      << ", \"false_positives_per_minute\": " << num(e.falsePositivesPerMinute())
+      << ", \"latency_ms_median\": "
+      << (e.latenciesMs().empty() ? "null" : num(percentile(e.latenciesMs(), 50))) << ", \"gestures\": [";
+  bool first = true;
+  for (int g : e.gestures()) {
+    const GestureScore s = e.score(g);
+    out << (first ? "" : ", ") << "{\"gesture\": " << g << ", \"name\": " << jsonString(gestureLabel(cv, g))
+        << ", \"items\": " << s.items << ", \"precision\": " << num(s.precision)
+        << ", \"recall\": " << num(s.recall) << ", \"f1\": " << num(s.f1) << "}";
+    first = false;
+  }
+  out << "]}";
+}
+
+void jsonModes(std::ostream& out, const Scores& b, const Scores& a, const Scores& p,
+               const CrossValidation& cv, const std::string& indent) {
+  const Scores* all[] = {&b, &a, &p};
+  const char* names[] = {"baseline", "additive", "probabilistic"};
+  out << "{";
+  for (int m = 0; m < 3; ++m) {
+    out << (m ? "," : "") << "\n" << indent << "  \"" << names[m] << "\": {\"tight\": ";
+    jsonScores(out, all[m]->tight, cv);
+    out << ", \"loose\": ";
+    jsonScores(out, all[m]->loose, cv);
+    out << "}";
+  }
+  out << "\n" << indent << "}";
+}
+
+void jsonSet(std::ostream& out, const CrossValidation& cv) {
+  out << "{\n    \"folds\": " << cv.subjects.size() << ",\n    \"pooled\": ";
+  jsonModes(out, cv.baseline, cv.additive, cv.probabilistic, cv, "    ");
+  out << ",\n    \"spread\": {";
+  const char* names[] = {"baseline", "additive", "probabilistic"};
+  for (int m = 0; m < 3; ++m) {
+    const Spread s = spreadOf(cv, kSubjectScores[m]);
+    out << (m ? ", " : "") << "\"" << names[m] << "\": {\"worst_subject\": " << jsonString(s.worst)
+        << ", \"min\": " << num(s.min) << ", \"max\": " << num(s.max) << ", \"mean\": " << num(s.mean)
+        << ", \"sd\": " << num(s.sd) << "}";
+  }
+  out << "},\n    \"subjects\": [";
+  for (std::size_t i = 0; i < cv.subjects.size(); ++i) {
+    const SubjectResult& r = cv.subjects[i];
+    out << (i ? "," : "") << "\n      {\"subject\": " << jsonString(r.subject)
+        << ", \"recordings\": " << r.recordings << ", \"frames\": " << r.frames
+        << ", \"additive_on\": " << num(r.additiveChoice.on)
+        << ", \"probabilistic_temperature\": " << num(r.probabilisticChoice.temperature)
+        << ", \"probabilistic_on\": " << num(r.probabilisticChoice.on)
+        << ", \"inner_f1_additive\": " << num(r.innerAdditiveF1)
+        << ", \"inner_f1_probabilistic\": " << num(r.innerProbabilisticF1) << ",\n       \"scores\": ";
+    jsonModes(out, r.baseline, r.additive, r.probabilistic, cv, "       ");
+    out << "}";
+  }
+  out << "\n    ],\n    \"anticipation\": [";
+  bool first = true;
+  for (const auto& kv : cv.anticipation) {
+    const Anticipation& a = kv.second;
+    out << (first ? "" : ",") << "\n      {\"gesture\": " << kv.first
+        << ", \"name\": " << jsonString(gestureLabel(cv, kv.first)) << ", \"instances\": " << a.instances
+        << ", \"led_at_action_point\": " << a.ledAtAction
+        << ", \"lead_ms_median\": " << (a.leadMs.empty() ? "null" : num(percentile(a.leadMs, 50)))
+        << ", \"progress_at_action_point_median\": "
+        << (a.progressAtAction.empty() ? "null" : num(percentile(a.progressAtAction, 50))) << "}";
+    first = false;
+  }
+  out << "\n    ]\n  }";
+}
+
+}  // namespace
+
+void writeCrossValidationText(std::ostream& out, const CrossValidationRun& run) {
+  out << "hammer-eval " << HAMMER_VERSION_MAJOR << "." << HAMMER_VERSION_MINOR << "." << HAMMER_VERSION_PATCH
+      << ", cross-validation by subject\n";
+  if (!run.msrc12.empty()) writeSet(out, run.msrc12, "MSRC-12", "subject");
+  if (!run.precog.empty())
+    writeSet(out, run.precog, "PRECOG 2016 (arm strikes; kicks learned as distractors)", "person");
+  if (run.msrc12.empty() && run.precog.empty()) out << "\nno recording could be evaluated\n";
+  out << "\nskipped files: " << run.skipped.size() << "\n";
+  for (const SkippedFile& s : run.skipped) out << "  " << s.path << ": " << s.reason << "\n";
+}
+
+void writeCrossValidationJson(std::ostream& out, const CrossValidationRun& run) {
+  out << "{\n  \"tool\": \"hammer-eval\",\n  \"version\": \"" << HAMMER_VERSION_MAJOR << "."
+      << HAMMER_VERSION_MINOR << "." << HAMMER_VERSION_PATCH
+      << "\",\n  \"cross_validation\": \"subject\",\n  \"msrc12\": ";
+  if (run.msrc12.empty())
+    out << "null";
+  else
+    jsonSet(out, run.msrc12);
+  out << ",\n  \"precog\": ";
+  if (run.precog.empty())
+    out << "null";
+  else
+    jsonSet(out, run.precog);
+  out << ",\n  \"skipped\": [";
+  for (std::size_t i = 0; i < run.skipped.size(); ++i) {
+    out << (i ? "," : "") << "\n    {\"path\": " << jsonString(run.skipped[i].path)
+        << ", \"reason\": " << jsonString(run.skipped[i].reason) << "}";
+  }
+  out << "\n  ]\n}\n";
+}
+
+}  // namespace eval
+}  // namespace HAMMER

@@ -1,0 +1,176 @@
+#include "learned_eval.hpp"
+
+#include <algorithm>
+#include <map>
+
+#include <hammer/learned/pairs.hpp>
+#include <hammer/learned/posterior.hpp>
+
+namespace HAMMER {
+namespace eval {
+
+namespace {
+
+// The additive mode's leak: every confidence is multiplied by @p leak after
+// each step, so that it is an exponentially weighted sum of the recent gains.
+// The only place where hammer-eval writes confidences back into a Core.
+void leakConfidences(Core& core, const StringVector& names, double leak, const ConfidenceMap& confidences,
+                     std::vector<double>& evidence) {
+  evidence.resize(names.size());
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const double c = confidences.at(names[i]);
+    evidence[i] = c * (1.0 - leak);
+    core.setConfidence(names[i], c * leak);
+  }
+}
+
+Core::Ptr singleThreadCore() {
+  CoreOptions options;
+  options.threads = 1;
+  return Core::make(options);
+}
+
+}  // namespace
+
+LearnedTrace runLearned(const learned::Demonstration& demo, const learned::ModelSet& models) {
+  Core::Ptr probabilistic = singleThreadCore(), additive = singleThreadCore();
+  learned::LearnedPairs logPairs(*probabilistic, models, learned::ConfidenceMode::Probabilistic);
+  learned::LearnedPairs gainPairs(*additive, models, learned::ConfidenceMode::Additive);
+  const StringVector& names = logPairs.names();
+  LearnedTrace t;
+  learned::StateBuilder builder(models.velocityFrames);
+  std::vector<double> before(names.size(), 0.0), row(names.size()), evidence, progress;
+  for (const skeleton::Skeleton& frame : demo.frames) {
+    const State::Ptr state = builder.next(frame);
+    probabilistic->step(state);
+    additive->step(state);
+    // A probabilistic pair's confidence is its running log-evidence; the
+    // increment is the log-likelihood of this frame (0 at the first frame,
+    // which has no prediction to score yet).
+    const ConfidenceMap c = probabilistic->confidences();
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const double now = c.at(names[i]);
+      row[i] = now - before[i];
+      before[i] = now;
+    }
+    leakConfidences(*additive, names, models.decision.leak, additive->confidences(), evidence);
+    logPairs.progress(progress);
+    t.times.push_back(frame.time);
+    t.logLikelihood.push_back(row);
+    t.evidence.push_back(evidence);
+    t.progress.push_back(progress);
+  }
+  return t;
+}
+
+LearnedDecision decisionOf(const learned::ModelSet& models, LearnedMode mode) {
+  const learned::DecisionParameters& p = models.decision;
+  LearnedDecision d;
+  d.temperature = p.temperature;
+  d.switchProbability = p.switchProbability;
+  d.refractoryFrames = p.refractoryFrames;
+  d.on = mode == LearnedMode::Probabilistic ? p.posteriorOn : p.additiveOn;
+  d.off = mode == LearnedMode::Probabilistic ? p.posteriorOff : p.additiveOff;
+  return d;
+}
+
+std::vector<Event> learnedEvents(const LearnedTrace& trace, const learned::ModelSet& models, LearnedMode mode,
+                                 const LearnedDecision& decision, std::vector<std::vector<double>>* scores) {
+  const std::size_t pairs = models.gestures.size() + 1;
+  std::vector<double> phases(pairs, -1.0);
+  for (std::size_t g = 0; g < models.gestures.size(); ++g) {
+    if (models.gestures[g].reported) phases[g + 1] = models.gestures[g].actionPhase;
+  }
+  learned::TriggerOptions options;
+  options.on = decision.on;
+  options.off = decision.off;
+  options.refractoryFrames = decision.refractoryFrames;
+  learned::EventTrigger trigger(phases, options);
+  learned::PairPosterior posterior(pairs, decision.switchProbability, decision.temperature);
+  std::vector<Event> events;
+  if (scores) scores->clear();
+  for (std::size_t f = 0; f < trace.times.size(); ++f) {
+    const std::vector<double>& s =
+        mode == LearnedMode::Probabilistic ? posterior.update(trace.logLikelihood[f]) : trace.evidence[f];
+    if (scores) scores->push_back(s);
+    const int fired = trigger.update(s, trace.progress[f]);
+    if (fired > 0) {
+      events.push_back(
+          {f, trace.times[f], models.gestures[std::size_t(fired) - 1].label, s[std::size_t(fired)]});
+    }
+  }
+  return events;
+}
+
+std::vector<TruthItem> truthOf(const learned::Demonstration& demo, const std::vector<int>& scoredLabels) {
+  std::vector<double> times;
+  for (const skeleton::Skeleton& f : demo.frames) times.push_back(f.time);
+  std::vector<TruthItem> truth;
+  if (demo.format == learned::DemonstrationFormat::Msrc12) {
+    for (const learned::Instance& i : demo.instances) {
+      TruthItem t;
+      t.gesture = i.label;
+      t.frame = t.first = t.last = i.action;
+      t.time = times[i.action];
+      truth.push_back(t);
+    }
+    return truth;
+  }
+  return labelledSegments(demo.frameLabels, times, scoredLabels);
+}
+
+void Anticipation::merge(const Anticipation& o) {
+  instances += o.instances;
+  ledAtAction += o.ledAtAction;
+  leadMs.insert(leadMs.end(), o.leadMs.begin(), o.leadMs.end());
+  progressAtAction.insert(progressAtAction.end(), o.progressAtAction.begin(), o.progressAtAction.end());
+}
+
+std::map<int, Anticipation> anticipation(const learned::Demonstration& demo, const LearnedTrace& trace,
+                                         const learned::ModelSet& models,
+                                         const std::vector<std::vector<double>>& scores) {
+  std::map<int, Anticipation> r;
+  auto leader = [&](std::size_t f) {
+    const std::vector<double>& s = scores[f];
+    return std::size_t(std::max_element(s.begin(), s.end()) - s.begin());
+  };
+  for (const learned::Instance& i : demo.instances) {
+    std::size_t pair = 0;
+    for (std::size_t g = 0; g < models.gestures.size(); ++g) {
+      if (models.gestures[g].label == i.label && models.gestures[g].reported) pair = g + 1;
+    }
+    if (pair == 0 || i.action >= scores.size()) continue;
+    Anticipation& a = r[i.label];
+    ++a.instances;
+    a.progressAtAction.push_back(trace.progress[i.action][pair]);
+    if (leader(i.action) != pair) continue;
+    ++a.ledAtAction;
+    std::size_t f = i.action;
+    while (f > 0 && leader(f - 1) == pair) --f;
+    a.leadMs.push_back((trace.times[i.action] - trace.times[f]) * 1000.0);
+  }
+  return r;
+}
+
+std::vector<learned::GestureSpec> msrc12Specs() {
+  const GestureSet set = msrc12Gestures();
+  std::vector<learned::GestureSpec> specs;
+  for (int g : reportedGestures(set)) specs.push_back({g, gestureName(set, g), true});
+  return specs;
+}
+
+std::vector<learned::GestureSpec> precogSpecs() {
+  const GestureSet set = precogStrikes();
+  std::vector<learned::GestureSpec> specs;
+  for (int g : reportedGestures(set)) specs.push_back({g, gestureName(set, g), true});
+  // The kicks (SOURCE.md labels 3-6) are learned as distractors: they
+  // compete for the frames but are never reported.
+  specs.push_back({3, "front right kick", false});
+  specs.push_back({4, "front left kick", false});
+  specs.push_back({5, "side right kick", false});
+  specs.push_back({6, "side left kick", false});
+  return specs;
+}
+
+}  // namespace eval
+}  // namespace HAMMER

@@ -1,0 +1,89 @@
+#pragma once
+/** @file
+ * The learned pairs (hammer::learned) on recordings: per-frame traces of
+ * both confidence modes, the events they give, and anticipation.
+ *
+ * A trace is computed once per (model set, recording); the decision layer
+ * (posterior + EventTrigger, or additive evidence + EventTrigger) is causal
+ * and cheap, so hyper-parameters are compared on cached traces exactly as
+ * if the recording were replayed for each.
+ */
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <hammer/learned/model_file.hpp>
+#include <hammer/learned/training.hpp>
+
+#include "gestures.hpp"
+#include "metrics.hpp"
+
+namespace HAMMER {
+namespace eval {
+
+/** What the learned pairs did on one recording, frame by frame (pairs: null first). */
+struct LearnedTrace {
+  std::vector<double> times;
+  std::vector<std::vector<double>> logLikelihood;  ///< probabilistic Core: confidence increments
+  std::vector<std::vector<double>> evidence;       ///< additive Core: (1 - leak) x confidence
+  std::vector<std::vector<double>> progress;       ///< phase trackers
+};
+
+/**
+ * Runs @p models over @p demo in two Cores, one per confidence mode
+ * (single-threaded Cores: results are exact and repeatable).
+ * @throws ModelError from a pair
+ */
+LearnedTrace runLearned(const learned::Demonstration& demo, const learned::ModelSet& models);
+
+/** Which decision the learned pairs use. */
+enum class LearnedMode { Additive, Probabilistic };
+
+/** The decision parameters a run uses (from the model file or chosen by inner cross-validation). */
+struct LearnedDecision {
+  double temperature = 0.2;
+  double switchProbability = 1.0 / 30.0;
+  double on = 0.6;
+  double off = 0.3;
+  std::size_t refractoryFrames = 15;
+};
+
+/** The decision parameters of @p models for @p mode. */
+LearnedDecision decisionOf(const learned::ModelSet& models, LearnedMode mode);
+
+/**
+ * Events of one mode on a trace. @p posterior, if given, receives the
+ * per-frame scores (posterior or additive evidence, per pair).
+ */
+std::vector<Event> learnedEvents(const LearnedTrace& trace, const learned::ModelSet& models, LearnedMode mode,
+                                 const LearnedDecision& decision,
+                                 std::vector<std::vector<double>>* scores = nullptr);
+
+/** The ground truth of a demonstration as hammer-eval scores it (strike labels for PRECOG). */
+std::vector<TruthItem> truthOf(const learned::Demonstration& demo, const std::vector<int>& scoredLabels);
+
+/** Anticipation of one gesture, accumulated over instances. */
+struct Anticipation {
+  std::size_t instances = 0;
+  std::size_t ledAtAction = 0;  ///< instances whose gesture leads the posterior at the action point
+  std::vector<double> leadMs;   ///< for those: how long before the action point it has led without a break
+  std::vector<double> progressAtAction;  ///< the pair's progress at the action point
+  void merge(const Anticipation& o);
+};
+
+/**
+ * For every instance of a reported gesture in @p demo: whether, and since
+ * when, its pair leads the posterior (@p scores from learnedEvents in the
+ * probabilistic mode) up to the instance's action point.
+ * @return per gesture label
+ */
+std::map<int, Anticipation> anticipation(const learned::Demonstration& demo, const LearnedTrace& trace,
+                                         const learned::ModelSet& models,
+                                         const std::vector<std::vector<double>>& scores);
+
+/** Gestures (labels and names) hammer-train and the cross-validation learn for each data set. */
+std::vector<learned::GestureSpec> msrc12Specs();
+std::vector<learned::GestureSpec> precogSpecs();
+
+}  // namespace eval
+}  // namespace HAMMER
