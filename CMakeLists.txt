@@ -167,6 +167,7 @@ if(HAMMER_BUILD_TOOLS)
   add_executable(hammer-eval tools/eval/main.cpp)
   target_link_libraries(hammer-eval PRIVATE hammer_gestures hammer_build_flags)
   install(TARGETS hammer-eval RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  add_subdirectory(tools/train)
 endif()
 
 # ---------------------------------------------------------------------- tests
@@ -230,11 +231,15 @@ if(HAMMER_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "Macarena performances detected: 3 \\(the recording contains 3\\)")
   # EVAL-TESTS (tests of hammer-eval go here)
   hammer_add_test(test_features SOURCES tests/test_features.cpp LIBS hammer_skeleton LABELS skeleton)
+  hammer_add_test(test_learned SOURCES tests/test_learned.cpp LIBS hammer_learned LABELS "learned;concurrency")
   if(TARGET hammer_gestures)
     hammer_add_test(test_eval_metrics SOURCES tests/test_eval_metrics.cpp LIBS hammer_gestures LABELS eval)
     hammer_add_test(test_eval_gestures SOURCES tests/test_eval_gestures.cpp LIBS hammer_gestures LABELS eval)
     hammer_add_test(test_eval_development SOURCES tests/test_eval_development.cpp LIBS hammer_gestures
       LABELS "eval;data")
+    set_tests_properties(test_eval_development PROPERTIES TIMEOUT 600)
+    add_test(NAME hammer_train_help COMMAND hammer-train --help)
+    set_tests_properties(hammer_train_help PROPERTIES LABELS eval PASS_REGULAR_EXPRESSION "usage: hammer-train")
   endif()
   # RELIABILITY-TESTS (fault injection, overload, bad inputs go here)
   # Fault injection and overload run the Core on 1, 2 and 4 threads; TSan runs them too.

@@ -39,8 +39,18 @@ if has_stage eval; then
   data="$root/../shared/data"
   if [ -d "$data" ]; then
     echo "== evaluation on the development recordings"
-    "$build/hammer-eval" "$data/msrc12" --json "$build/eval-msrc12.json" --svg "$build/eval-msrc12.svg"
-    "$build/hammer-eval" "$data/precog2016" --json "$build/eval-precog2016.json"
+    # The development figures: leave-one-subject-out (docs/evaluation.md).
+    "$build/hammer-eval" "$data/msrc12" --cross-validate subject --threads "$jobs" \
+      --json "$build/eval-cv-msrc12.json"
+    "$build/hammer-eval" "$data/precog2016" --cross-validate subject --threads "$jobs" \
+      --json "$build/eval-cv-precog2016.json"
+    # Learning from demonstrations, and the learned pairs loaded back by hammer-eval.
+    "$build/tools/train/hammer-train" "$data/msrc12" -o "$build/models-msrc12.txt"
+    "$build/tools/train/hammer-train" "$data/precog2016" -o "$build/models-precog2016.txt"
+    "$build/hammer-eval" "$data/msrc12" --models "$build/models-msrc12.txt" \
+      --json "$build/eval-msrc12.json" --svg "$build/eval-msrc12.svg"
+    "$build/hammer-eval" "$data/precog2016" --models "$build/models-precog2016.txt" \
+      --json "$build/eval-precog2016.json"
   else
     echo "== evaluation skipped: no recordings at $data"
   fi

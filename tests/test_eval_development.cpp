@@ -1,14 +1,16 @@
 // hammer-eval on the development recordings (MSRC-12: twelve subjects, see
 // ../shared/data/msrc12/SOURCE.md; PRECOG persons 1-4), read from
-// HAMMER_SHARED_DATA_DIR. Skipped when the data is not there. The threshold
-// is the acceptance level of the evaluation (docs/evaluation.md), not a
-// measured figure.
+// HAMMER_SHARED_DATA_DIR. Skipped when the data is not there. The floors
+// are on the cross-validated figures (leave-one-subject-out): they sit a
+// little below the figures measured in docs/evaluation.md, so that a
+// regression fails, and are not targets.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <iostream>
 #include <sstream>
 
+#include "crossval.hpp"
 #include "report.hpp"
 
 using namespace HAMMER::eval;
@@ -19,21 +21,53 @@ std::string dataDir(const char* name) { return std::string(HAMMER_SHARED_DATA_DI
 
 }  // namespace
 
-TEST(EvalDevelopment, Msrc12MacroF1AtTightToleranceIsAtLeast060) {
+TEST(EvalDevelopment, Msrc12RecordingsAndActionPoints) {
   const std::string dir = dataDir("msrc12");
   if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " is absent";
   const RunReport r = evaluate({dir});
-  std::ostringstream text;
-  writeText(text, r);
-  std::cout << text.str();
   EXPECT_TRUE(r.skipped.empty());
   // SOURCE.md: 12 subjects x 6 gestures, 743 action points.
   ASSERT_EQ(r.msrc12.recordings.size(), 72u);
   EXPECT_EQ(r.msrc12.tight.items(), 743u);
   EXPECT_EQ(r.msrc12.tight.scoredGestures(), (std::vector<int>{1, 4, 6, 8, 9, 10}));
-  EXPECT_GE(r.msrc12.tight.macroF1(), 0.60);
   // A wider tolerance can only match more.
   EXPECT_GE(r.msrc12.loose.truePositives(), r.msrc12.tight.truePositives());
+}
+
+TEST(EvalDevelopment, Msrc12LeaveOneSubjectOut) {
+  const std::string dir = dataDir("msrc12");
+  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " is absent";
+  RunOptions options;
+  options.threads = 2;
+  const CrossValidationRun run = crossValidate({dir}, options);
+  std::ostringstream text;
+  writeCrossValidationText(text, run);
+  std::cout << text.str();
+  EXPECT_TRUE(run.skipped.empty());
+  const CrossValidation& cv = run.msrc12;
+  ASSERT_EQ(cv.subjects.size(), 12u);
+  for (const SubjectResult& s : cv.subjects) EXPECT_EQ(s.recordings, 6u) << s.subject;
+  // Every action point is scored once, in the fold that held its subject out.
+  EXPECT_EQ(cv.probabilistic.tight.items(), 743u);
+  EXPECT_EQ(cv.baseline.tight.items(), 743u);
+  EXPECT_GE(cv.probabilistic.tight.macroF1(), 0.60);
+  EXPECT_GE(cv.additive.tight.macroF1(), 0.58);
+  EXPECT_GE(cv.probabilistic.loose.truePositives(), cv.probabilistic.tight.truePositives());
+}
+
+TEST(EvalDevelopment, PrecogLeaveOnePersonOut) {
+  const std::string dir = dataDir("precog2016");
+  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " is absent";
+  RunOptions options;
+  options.threads = 2;
+  const CrossValidationRun run = crossValidate({dir}, options);
+  std::ostringstream text;
+  writeCrossValidationText(text, run);
+  std::cout << text.str();
+  const CrossValidation& cv = run.precog;
+  ASSERT_EQ(cv.subjects.size(), 4u);
+  EXPECT_EQ(cv.probabilistic.tight.items(), 48u);
+  EXPECT_GE(cv.probabilistic.tight.macroF1(), 0.45);
 }
 
 TEST(EvalDevelopment, ResultsDoNotDependOnTheThreadCount) {

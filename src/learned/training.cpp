@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -54,6 +55,68 @@ void segmentInstances(Demonstration& d) {
   }
 }
 
+double poseDistance(const std::vector<double>& a, const std::vector<double>& b,
+                    const std::vector<Feature>& f) {
+  double q = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (f[i].kind != FeatureKind::Length) continue;
+    q += (a[i] - b[i]) * (a[i] - b[i]);
+  }
+  return std::sqrt(q);
+}
+
+// MSRC-12 windows: from the onset of the movement to just after the action
+// point. The onset is the last frame, at most maxApproachSeconds before the
+// action point, at which the pose had covered at most onsetFraction of the
+// way from the person's rest pose (the median pose of the frames far from
+// every action point of the recording) to the pose at the action point.
+void approachWindows(Demonstration& d, const std::vector<skeleton::Tag>& tags,
+                     const std::vector<std::size_t>& actions, const TrainOptions& options) {
+  const std::size_t n = d.features.size();
+  if (n == 0) return;
+  const std::size_t dims = options.features.size();
+  const std::size_t far = std::size_t(std::lround(1.0 / options.framePeriod));
+  std::vector<std::vector<double>> columns(dims);
+  for (std::size_t f = 0; f < n; ++f) {
+    bool isFar = true;
+    for (std::size_t a : actions) isFar = isFar && (f + far < a || f > a + far);
+    if (!isFar) continue;
+    for (std::size_t k = 0; k < dims; ++k) columns[k].push_back(d.features[f][k]);
+  }
+  if (columns[0].size() < 10) {
+    for (auto& c : columns) c.clear();
+    for (std::size_t f = 0; f < n; ++f) {
+      for (std::size_t k = 0; k < dims; ++k) columns[k].push_back(d.features[f][k]);
+    }
+  }
+  std::vector<double> rest(dims);
+  for (std::size_t k = 0; k < dims; ++k) {
+    std::nth_element(columns[k].begin(), columns[k].begin() + long(columns[k].size() / 2), columns[k].end());
+    rest[k] = columns[k][columns[k].size() / 2];
+  }
+  const std::size_t maxBefore = std::size_t(std::lround(options.maxApproachSeconds / options.framePeriod));
+  const std::size_t lead = std::size_t(std::lround(options.beforeOnsetSeconds / options.framePeriod));
+  const std::size_t after = std::size_t(std::lround(options.afterSeconds / options.framePeriod));
+  const std::size_t fixedBefore = std::size_t(std::lround(options.approachSeconds / options.framePeriod));
+  for (std::size_t t = 0; t < actions.size(); ++t) {
+    const std::size_t a = actions[t];
+    if (!options.detectOnset) {
+      d.instances.push_back(
+          {tags[t].gesture, a > fixedBefore ? a - fixedBefore : 0, a, std::min(n - 1, a + after)});
+      continue;
+    }
+    const double full = poseDistance(d.features[a], rest, options.features);
+    std::size_t onset = a > maxBefore ? a - maxBefore : 0;
+    for (std::size_t f = a; f-- > onset;) {
+      if (poseDistance(d.features[f], rest, options.features) <= options.onsetFraction * full) {
+        onset = f;
+        break;
+      }
+    }
+    d.instances.push_back({tags[t].gesture, onset > lead ? onset - lead : 0, a, std::min(n - 1, a + after)});
+  }
+}
+
 }  // namespace
 
 Demonstration loadDemonstration(const std::string& path, const TrainOptions& options, CsvLabels& labels) {
@@ -102,17 +165,16 @@ Demonstration loadDemonstration(const std::string& path, const TrainOptions& opt
   }
   d.skippedFrames += reader->skippedFrames();
   if (d.format == DemonstrationFormat::Msrc12) {
-    const std::size_t before = std::size_t(std::lround(options.approachSeconds / options.framePeriod));
-    const std::size_t after = std::size_t(std::lround(options.afterSeconds / options.framePeriod));
+    std::vector<std::size_t> actions;
     for (const skeleton::Tag& tag : tags) {
       if (times.empty()) break;
       const double t = double(tag.timeUs) / 1e6;
       auto it = std::lower_bound(times.begin(), times.end(), t);
       std::size_t i = std::size_t(it - times.begin());
       if (i == times.size() || (i > 0 && t - times[i - 1] <= times[i] - t)) --i;
-      d.instances.push_back(
-          {tag.gesture, i > before ? i - before : 0, i, std::min(times.size() - 1, i + after)});
+      actions.push_back(i);
     }
+    approachWindows(d, tags, actions, options);
   } else {
     segmentInstances(d);
   }

@@ -17,8 +17,8 @@ namespace fs = std::filesystem;
 std::vector<LearnedDecision> decisionGrid(LearnedMode mode) {
   std::vector<LearnedDecision> grid;
   if (mode == LearnedMode::Probabilistic) {
-    for (double temperature : {0.05, 0.1, 0.2, 0.4}) {
-      for (double on : {0.5, 0.6, 0.7, 0.8, 0.9}) {
+    for (double temperature : {0.01, 0.02, 0.05, 0.1, 0.2}) {
+      for (double on : {0.5, 0.6, 0.7, 0.8, 0.9, 0.95}) {
         LearnedDecision d;
         d.temperature = temperature;
         d.on = on;
@@ -27,7 +27,7 @@ std::vector<LearnedDecision> decisionGrid(LearnedMode mode) {
       }
     }
   } else {
-    for (double on : {0.3, 0.4, 0.5, 0.6, 0.7, 0.8}) {
+    for (double on : {0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8}) {
       LearnedDecision d;
       d.on = on;
       d.off = on - 0.2;
@@ -119,11 +119,17 @@ void innerChoice(const std::vector<const Loaded*>& training, const std::vector<l
   for (LearnedMode mode : {LearnedMode::Additive, LearnedMode::Probabilistic}) {
     const std::vector<LearnedDecision> grid = decisionGrid(mode);
     std::vector<Evaluation> scored(grid.size(), Evaluation(gestures));
-    for (std::size_t g = 0; g < grid.size(); ++g) {
-      for (std::size_t f = 0; f < replays.size(); ++f) {
-        for (const Replay& r : replays[f]) {
-          scored[g].add(r.recording->truth, learnedEvents(r.trace, models[f], mode, grid[g]), kTightTolerance,
-                        r.recording->seconds);
+    // The posterior depends on the temperature and switch probability only:
+    // computed once per such pair of values, then every level is tried on it.
+    std::vector<std::vector<double>> scores;
+    for (std::size_t f = 0; f < replays.size(); ++f) {
+      for (const Replay& r : replays[f]) {
+        for (std::size_t g = 0; g < grid.size(); ++g) {
+          const bool same = g > 0 && grid[g].temperature == grid[g - 1].temperature &&
+                            grid[g].switchProbability == grid[g - 1].switchProbability;
+          if (!same) learnedScores(r.trace, mode, grid[g], scores);
+          scored[g].add(r.recording->truth, triggerEvents(r.trace, scores, models[f], grid[g]),
+                        kTightTolerance, r.recording->seconds);
         }
       }
     }

@@ -74,8 +74,21 @@ LearnedDecision decisionOf(const learned::ModelSet& models, LearnedMode mode) {
   return d;
 }
 
-std::vector<Event> learnedEvents(const LearnedTrace& trace, const learned::ModelSet& models, LearnedMode mode,
-                                 const LearnedDecision& decision, std::vector<std::vector<double>>* scores) {
+void learnedScores(const LearnedTrace& trace, LearnedMode mode, const LearnedDecision& decision,
+                   std::vector<std::vector<double>>& scores) {
+  if (mode == LearnedMode::Additive) {
+    scores = trace.evidence;
+    return;
+  }
+  scores.clear();
+  if (trace.logLikelihood.empty()) return;
+  learned::PairPosterior posterior(trace.logLikelihood.front().size(), decision.switchProbability,
+                                   decision.temperature);
+  for (const std::vector<double>& l : trace.logLikelihood) scores.push_back(posterior.update(l));
+}
+
+std::vector<Event> triggerEvents(const LearnedTrace& trace, const std::vector<std::vector<double>>& scores,
+                                 const learned::ModelSet& models, const LearnedDecision& decision) {
   const std::size_t pairs = models.gestures.size() + 1;
   std::vector<double> phases(pairs, -1.0);
   for (std::size_t g = 0; g < models.gestures.size(); ++g) {
@@ -86,20 +99,23 @@ std::vector<Event> learnedEvents(const LearnedTrace& trace, const learned::Model
   options.off = decision.off;
   options.refractoryFrames = decision.refractoryFrames;
   learned::EventTrigger trigger(phases, options);
-  learned::PairPosterior posterior(pairs, decision.switchProbability, decision.temperature);
   std::vector<Event> events;
-  if (scores) scores->clear();
-  for (std::size_t f = 0; f < trace.times.size(); ++f) {
-    const std::vector<double>& s =
-        mode == LearnedMode::Probabilistic ? posterior.update(trace.logLikelihood[f]) : trace.evidence[f];
-    if (scores) scores->push_back(s);
-    const int fired = trigger.update(s, trace.progress[f]);
+  for (std::size_t f = 0; f < scores.size(); ++f) {
+    const int fired = trigger.update(scores[f], trace.progress[f]);
     if (fired > 0) {
       events.push_back(
-          {f, trace.times[f], models.gestures[std::size_t(fired) - 1].label, s[std::size_t(fired)]});
+          {f, trace.times[f], models.gestures[std::size_t(fired) - 1].label, scores[f][std::size_t(fired)]});
     }
   }
   return events;
+}
+
+std::vector<Event> learnedEvents(const LearnedTrace& trace, const learned::ModelSet& models, LearnedMode mode,
+                                 const LearnedDecision& decision, std::vector<std::vector<double>>* scores) {
+  std::vector<std::vector<double>> local;
+  std::vector<std::vector<double>>& s = scores ? *scores : local;
+  learnedScores(trace, mode, decision, s);
+  return triggerEvents(trace, s, models, decision);
 }
 
 std::vector<TruthItem> truthOf(const learned::Demonstration& demo, const std::vector<int>& scoredLabels) {

@@ -52,7 +52,19 @@ struct LearnedDecision {
 LearnedDecision decisionOf(const learned::ModelSet& models, LearnedMode mode);
 
 /**
- * Events of one mode on a trace. @p posterior, if given, receives the
+ * The per-frame scores of one mode (per pair): the posterior over the pairs
+ * (probabilistic; depends on the temperature and switch probability only),
+ * or the additive evidence.
+ */
+void learnedScores(const LearnedTrace& trace, LearnedMode mode, const LearnedDecision& decision,
+                   std::vector<std::vector<double>>& scores);
+
+/** The events EventTrigger gives on @p scores with the levels of @p decision. */
+std::vector<Event> triggerEvents(const LearnedTrace& trace, const std::vector<std::vector<double>>& scores,
+                                 const learned::ModelSet& models, const LearnedDecision& decision);
+
+/**
+ * Events of one mode on a trace (learnedScores() then triggerEvents()). @p posterior, if given, receives the
  * per-frame scores (posterior or additive evidence, per pair).
  */
 std::vector<Event> learnedEvents(const LearnedTrace& trace, const learned::ModelSet& models, LearnedMode mode,

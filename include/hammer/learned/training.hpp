@@ -5,8 +5,12 @@
  *
  * A demonstration is a recording with labelled gesture instances:
  * - MSRC-12: each tag of the `.tagstream` beside the `.csv` is an action
- *   point; the instance's window is the approach to it
- *   (TrainOptions::approachSeconds before, afterSeconds after);
+ *   point; the instance's window is the approach to it: approachSeconds
+ *   before it to afterSeconds after it, or (detectOnset) from the onset of
+ *   the movement (the last frame, at most maxApproachSeconds before, where
+ *   the pose had covered at most onsetFraction of the way from the
+ *   person's rest pose to the action pose), minus beforeOnsetSeconds, to
+ *   afterSeconds after the action point;
  * - PRECOG 2016 and the project's CSV with a `label` column: each maximal
  *   run of frames with one non-null label is an instance spanning the run;
  *   its action point is the middle of the run.
@@ -61,9 +65,20 @@ struct TrainOptions {
   std::vector<Feature> features = defaultFeatures();
   std::size_t velocityFrames = 2;
   double framePeriod = 1.0 / 30.0;
-  double approachSeconds = 1.5;  ///< MSRC-12: window before an action point
-  double afterSeconds = 0.3;     ///< MSRC-12: window after it
-  double framesPerState = 3.0;   ///< template resolution: states = median window / this
+  /**
+   * MSRC-12: false (the default) takes a fixed window of approachSeconds
+   * before each action point; true starts it at the onset of the movement
+   * (see the file comment).
+   */
+  bool detectOnset = false;
+  double approachSeconds = 1.5;  ///< MSRC-12: fixed window before an action point
+  /** MSRC-12, detectOnset: the approach starts at most this long before the action point. */
+  double maxApproachSeconds = 2.5;
+  /** MSRC-12: the onset is where the pose has covered at most this fraction of the way to the action pose. */
+  double onsetFraction = 0.25;
+  double beforeOnsetSeconds = 0.2;  ///< MSRC-12: window start before the onset
+  double afterSeconds = 0.3;        ///< MSRC-12: window end after the action point
+  double framesPerState = 3.0;      ///< template resolution: states = median window / this
   std::size_t minStates = 6;
   std::size_t maxStates = 24;
   std::size_t nullComponents = 6;

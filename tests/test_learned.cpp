@@ -1,0 +1,266 @@
+// Tests of hammer::learned: the model file, the learned pairs in a Core, the
+// posterior over pairs, the event trigger and learning. The recordings here
+// are synthetic (made up in the test, stated as such); the real recordings
+// are covered by test_eval_development.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include <hammer/core.hpp>
+#include <hammer/learned/model_file.hpp>
+#include <hammer/learned/pairs.hpp>
+#include <hammer/learned/posterior.hpp>
+#include <hammer/learned/training.hpp>
+#include <hammer/skeleton/features.hpp>
+
+using namespace HAMMER;
+using namespace HAMMER::learned;
+
+namespace {
+
+Gaussian gaussian(std::vector<double> mean, double variance) {
+  Gaussian g;
+  g.variance.assign(mean.size(), variance);
+  g.mean = std::move(mean);
+  return g;
+}
+
+// A one-feature model set (synthetic): rest at x = 0, a gesture "raise"
+// that goes from 0 to 1 over its phase states.
+ModelSet raiseModels() {
+  ModelSet m;
+  m.comments = {"synthetic models of the unit tests"};
+  m.features = {{skeleton::kRightHandAboveShoulder, FeatureKind::Length}};
+  m.null.weights = {1.0};
+  m.null.components = {gaussian({0.0}, 0.01)};
+  m.null.frames = 100;
+  GestureTemplate g;
+  g.name = "raise";
+  g.label = 3;
+  g.instances = 10;
+  g.actionPhase = 0.8;
+  g.durationFrames = 12;
+  for (int k = 0; k < 6; ++k) g.states.push_back(gaussian({k / 5.0}, 0.01));
+  g.stay = 0.5;
+  g.next = 0.4;
+  g.skip = 0.1;
+  m.gestures.push_back(g);
+  return m;
+}
+
+State::Ptr frameState(double x, double trunk = 0.5) {
+  State::Ptr s = State::make();
+  s->put<double>(skeleton::kTrunkLength, trunk);
+  s->put<double>(skeleton::kRightHandAboveShoulder, x * trunk);
+  return s;
+}
+
+}  // namespace
+
+TEST(ModelFile, WritesAndReadsBackEveryField) {
+  const ModelSet m = raiseModels();
+  std::stringstream file;
+  writeModelSet(file, m);
+  const ModelSet r = readModelSet(file, "memory");
+  EXPECT_EQ(r.version, kModelFileVersion);
+  EXPECT_EQ(r.comments, m.comments);
+  ASSERT_EQ(r.features.size(), 1u);
+  EXPECT_EQ(r.features[0].aspect, skeleton::kRightHandAboveShoulder);
+  ASSERT_EQ(r.gestures.size(), 1u);
+  EXPECT_EQ(r.gestures[0].name, "raise");
+  EXPECT_EQ(r.gestures[0].label, 3);
+  EXPECT_TRUE(r.gestures[0].reported);
+  EXPECT_EQ(r.gestures[0].states.size(), 6u);
+  EXPECT_DOUBLE_EQ(r.gestures[0].states[5].mean[0], 1.0);
+  EXPECT_DOUBLE_EQ(r.gestures[0].stay, 0.5);
+  EXPECT_DOUBLE_EQ(r.decision.posteriorOn, m.decision.posteriorOn);
+  std::stringstream again;
+  writeModelSet(again, r);
+  file.clear();
+  file.seekg(0);
+  EXPECT_EQ(again.str(), file.str());
+}
+
+TEST(ModelFile, ErrorsNameTheLineAndColumn) {
+  std::stringstream file;
+  writeModelSet(file, raiseModels());
+  std::string text = file.str();
+  // A version this library does not read.
+  {
+    std::istringstream in("hammer-gesture-models 7\n");
+    try {
+      readModelSet(in, "future.txt");
+      FAIL() << "version 7 accepted";
+    } catch (const ParseError& e) {
+      EXPECT_EQ(e.file(), "future.txt");
+      EXPECT_EQ(e.line(), 1u);
+      EXPECT_EQ(e.column(), 23u);
+    }
+  }
+  // A malformed number on the line of the first state.
+  const std::size_t state = text.find("state mean ");
+  ASSERT_NE(state, std::string::npos);
+  text.replace(state + 11, 1, "x");
+  std::istringstream in(text);
+  std::size_t line = 1;
+  for (std::size_t i = 0; i < state; ++i) line += text[i] == '\n';
+  try {
+    readModelSet(in, "bad.txt");
+    FAIL() << "a malformed mean was accepted";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.line(), line);
+    EXPECT_EQ(e.column(), 12u);
+    EXPECT_NE(std::string(e.what()).find("a mean"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ModelFile, ValidateRejectsImpossibleModels) {
+  ModelSet m = raiseModels();
+  m.gestures[0].states[2].variance[0] = 0;
+  EXPECT_THROW(validate(m), UsageError);
+  m = raiseModels();
+  m.gestures[0].stay = 0.9;  // stay + next + skip > 1
+  EXPECT_THROW(validate(m), UsageError);
+  m = raiseModels();
+  m.null.weights = {0.5};
+  EXPECT_THROW(validate(m), UsageError);
+}
+
+TEST(LearnedPairs, TrackTheGestureInTheCore) {
+  for (std::size_t threads : {1u, 2u, 4u}) {
+    CoreOptions options;
+    options.threads = threads;
+    Core::Ptr core = Core::make(options);
+    LearnedPairs pairs(*core, raiseModels(), ConfidenceMode::Probabilistic);
+    ASSERT_EQ(pairs.names(), (StringVector{"rest", "raise"}));
+    std::vector<double> progress, before(2, 0.0), logLik(2);
+    double restGain = 0, raiseGain = 0;
+    // Rest, then the gesture at the modelled speed (about two frames a
+    // state), held at its end. Trunk lengths differ: the pairs see x only.
+    for (int f = 0; f < 30; ++f) {
+      const double x = f < 10 ? 0.0 : std::min(1.0, (f - 10) / 10.0);
+      core->step(frameState(x, f % 2 ? 0.45 : 0.6));
+      const ConfidenceMap c = core->confidences();
+      logLik[0] = c.at("rest") - before[0];
+      logLik[1] = c.at("raise") - before[1];
+      before = {c.at("rest"), c.at("raise")};
+      pairs.progress(progress);
+      if (f >= 12 && f < 20) {
+        restGain += logLik[0];
+        raiseGain += logLik[1];
+      }
+      if (f == 9) {
+        EXPECT_LT(progress[1], 0.2) << "at rest, the gesture has not begun";
+      }
+    }
+    EXPECT_GT(raiseGain, restGain + 10) << "the gesture explains its own frames better than rest";
+    EXPECT_GT(progress[1], 0.8) << "held at the end of the gesture";
+    EXPECT_EQ(progress[0], 0.0);
+  }
+}
+
+TEST(LearnedPairs, AdditiveModeAddsSimilaritiesInZeroOne) {
+  Core::Ptr core = Core::make(CoreOptions());
+  LearnedPairs pairs(*core, raiseModels(), ConfidenceMode::Additive);
+  for (int f = 0; f < 20; ++f) core->step(frameState(0.0));
+  const ConfidenceMap c = core->confidences();
+  // 19 scored frames at the rest pose: rest gains (almost) 1 per frame.
+  EXPECT_NEAR(c.at("rest"), 19.0, 1e-6);
+  EXPECT_GT(c.at("raise"), 0.0);
+  EXPECT_LE(c.at("raise"), 19.0);
+}
+
+TEST(PairPosterior, FollowsTheEvidenceAndStaysInTheLogDomain) {
+  PairPosterior p(3, 0.05, 1.0);
+  EXPECT_NEAR(p.posterior()[1], 1.0 / 3.0, 1e-12);
+  // Log-likelihoods far below what exp() can represent still compare.
+  for (int f = 0; f < 5; ++f) p.update({-2000.0, -1990.0, -2005.0});
+  EXPECT_GT(p.posterior()[1], 0.99);
+  double sum = 0;
+  for (double v : p.posterior()) sum += v;
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+  // The transition prior: one frame of contrary evidence does not flip a settled posterior...
+  p.update({-1000.0, -1002.0, -1010.0});
+  EXPECT_GT(p.posterior()[1], 0.5);
+  // ...steady contrary evidence does.
+  for (int f = 0; f < 5; ++f) p.update({-1000.0, -1002.0, -1010.0});
+  EXPECT_GT(p.posterior()[0], 0.9);
+  EXPECT_THROW(p.update({0.0}), UsageError);
+  EXPECT_THROW(PairPosterior(2, 1.0, 1.0), UsageError);
+  EXPECT_THROW(PairPosterior(2, 0.1, 0.0), UsageError);
+}
+
+TEST(EventTrigger, FiresOncePerCrossingWithHysteresisAndProgress) {
+  TriggerOptions o;
+  o.on = 0.6;
+  o.off = 0.3;
+  o.refractoryFrames = 2;
+  EventTrigger t({-1.0, 0.8}, o);
+  // Leading and above the level, but the action point is not reached yet.
+  EXPECT_EQ(t.update({0.3, 0.7}, {0.0, 0.5}), -1);
+  EXPECT_EQ(t.update({0.3, 0.7}, {0.0, 0.85}), 1);
+  // Still above: no second event for the same instance.
+  for (int f = 0; f < 5; ++f) EXPECT_EQ(t.update({0.2, 0.8}, {0.0, 0.9}), -1);
+  // Re-armed below the re-arming level, then fires again.
+  EXPECT_EQ(t.update({0.8, 0.2}, {0.0, 0.9}), -1);
+  EXPECT_EQ(t.update({0.2, 0.8}, {0.0, 0.9}), 1);
+  // A pair that does not lead never fires; the null pair never fires.
+  EventTrigger u({-1.0, 0.8}, o);
+  EXPECT_EQ(u.update({0.9, 0.7}, {1.0, 1.0}), -1);
+}
+
+TEST(Training, LearnsTimeNormalisedTemplatesAndTheNullPair) {
+  // Synthetic demonstrations: x ramps from 0 to 1 over a labelled segment
+  // of 10 frames (fast) or 20 frames (slow), rest (x = 0) between.
+  std::vector<Demonstration> demos(2);
+  for (int d = 0; d < 2; ++d) {
+    Demonstration& demo = demos[std::size_t(d)];
+    demo.path = "synthetic_p0" + std::to_string(d + 1);
+    demo.format = DemonstrationFormat::Csv;
+    const int length = d == 0 ? 10 : 20;
+    for (int rep = 0; rep < 5; ++rep) {
+      for (int f = 0; f < 15; ++f) {
+        demo.features.push_back({0.01 * ((f * 7) % 3 - 1)});
+        demo.frameLabels.push_back(0);
+      }
+      const std::size_t first = demo.features.size();
+      for (int f = 0; f < length; ++f) {
+        demo.features.push_back({double(f) / double(length - 1)});
+        demo.frameLabels.push_back(5);
+      }
+      demo.instances.push_back({5, first, first + std::size_t(length) / 2, demo.features.size() - 1});
+    }
+    demo.frames.resize(demo.features.size());
+  }
+  TrainOptions options;
+  options.features = {{"x", FeatureKind::Length}};
+  const ModelSet m = train({&demos[0], &demos[1]}, {{5, "ramp", true}}, options);
+  ASSERT_EQ(m.gestures.size(), 1u);
+  const GestureTemplate& g = m.gestures[0];
+  EXPECT_EQ(g.instances, 10u);
+  EXPECT_DOUBLE_EQ(g.durationFrames, 15.0);
+  EXPECT_EQ(g.states.size(), 7u);  // the median window (20 frames, upper median) / 3 frames per state
+  // Time-normalised: each state holds the same part of the ramp for both speeds.
+  for (std::size_t k = 1; k < g.states.size(); ++k) EXPECT_GT(g.states[k].mean[0], g.states[k - 1].mean[0]);
+  EXPECT_LT(g.states.front().mean[0], 0.15);
+  EXPECT_GT(g.states.back().mean[0], 0.85);
+  EXPECT_NEAR(g.actionPhase, 0.5, 0.06);
+  EXPECT_NEAR(g.stay + g.next + g.skip, 1.0, 1e-12);
+  // The null pair learned the rest frames only.
+  EXPECT_EQ(m.null.frames, 150u);
+  for (const Gaussian& c : m.null.components) EXPECT_LT(std::abs(c.mean[0]), 0.02);
+  EXPECT_THROW(train({&demos[0]}, {{6, "absent", true}}, options), UsageError);
+}
+
+TEST(Training, CsvLabels) {
+  CsvLabels labels;
+  EXPECT_EQ(labels.numberOf("wave"), 1);
+  EXPECT_EQ(labels.numberOf("7"), 7);
+  EXPECT_EQ(labels.numberOf("point"), 8);
+  EXPECT_EQ(labels.numberOf("wave"), 1);
+  EXPECT_EQ(labels.nameOf(8), "point");
+  EXPECT_TRUE(isNullLabel(""));
+  EXPECT_TRUE(isNullLabel("rest"));
+  EXPECT_FALSE(isNullLabel("wave"));
+}

@@ -1,0 +1,228 @@
+// hammer-train: learns gesture pairs from labelled recordings and writes a
+// model file (docs/learning.md) that hammer-eval --models and the library
+// (hammer::learned) load.
+//
+//   hammer-train <folder|file>... -o models.txt [--labels L,...]
+//                [--distractors L,...] [--tune] [--onset]
+//
+// Exit status: 0 when the model file was written, 1 when learning failed
+// (unreadable recording, no demonstration of a gesture), 2 on a usage error.
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <hammer/errors.hpp>
+#include <hammer/learned/model_file.hpp>
+#include <hammer/learned/training.hpp>
+#include <hammer/version.hpp>
+
+#include "crossval.hpp"
+#include "learned_eval.hpp"
+#include "report.hpp"
+
+namespace {
+
+using namespace HAMMER;
+
+void usage(std::ostream& out) {
+  out << "usage: hammer-train <folder|file>... -o models.txt [--labels L,...] [--distractors L,...]\n"
+         "                    [--tune] [--onset]\n"
+         "  <folder|file>       labelled recordings, all of one format: MSRC-12 .csv (with the\n"
+         "                      .tagstream beside it), PRECOG 2016 .csv, or the project's CSV with a\n"
+         "                      'label' column (empty, 0, none, rest or null: no gesture)\n"
+         "  -o, --output FILE   the model file to write (docs/learning.md)\n"
+         "  --labels L,...      labels learned as gestures that fire events (default: MSRC-12\n"
+         "                      1,4,6,8,9,10; PRECOG 1,2,7,8; CSV: every label)\n"
+         "  --distractors L,... labels learned as pairs that compete but never fire (default:\n"
+         "                      PRECOG kicks 3,4,5,6; otherwise none)\n"
+         "  --tune              choose the decision parameters by leave-one-subject-out over the\n"
+         "                      recordings' subjects (needs two or more), instead of the defaults\n"
+         "  --onset             MSRC-12: start each template at the onset of the movement instead\n"
+         "                      of a fixed 1.5 s before the action point\n"
+         "exit status: 0 when the model file was written, 1 when learning failed, 2 on a usage error\n";
+}
+
+bool parseLabels(const std::string& text, std::vector<std::string>& out) {
+  std::stringstream s(text);
+  std::string item;
+  while (std::getline(s, item, ',')) {
+    if (item.empty()) return false;
+    out.push_back(item);
+  }
+  return !out.empty();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> inputs, labelTexts, distractorTexts;
+  std::string output;
+  bool tune = false, labelsGiven = false, distractorsGiven = false;
+  learned::TrainOptions options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* what, std::string& out) {
+      if (i + 1 >= argc) {
+        std::cerr << "hammer-train: " << a << " needs " << what << "\n";
+        usage(std::cerr);
+        return false;
+      }
+      out = argv[++i];
+      return true;
+    };
+    if (a == "--help" || a == "-h") {
+      usage(std::cout);
+      return 0;
+    } else if (a == "-o" || a == "--output") {
+      if (!value("a file name", output)) return 2;
+    } else if (a == "--labels" || a == "--distractors") {
+      std::string v;
+      if (!value("a comma-separated list of labels", v)) return 2;
+      std::vector<std::string>& list = a == "--labels" ? labelTexts : distractorTexts;
+      (a == "--labels" ? labelsGiven : distractorsGiven) = true;
+      if (!parseLabels(v, list)) {
+        std::cerr << "hammer-train: " << a << " needs a comma-separated list of labels, got '" << v << "'\n";
+        return 2;
+      }
+    } else if (a == "--tune") {
+      tune = true;
+    } else if (a == "--onset") {
+      options.detectOnset = true;
+    } else if (!a.empty() && a[0] == '-') {
+      std::cerr << "hammer-train: unknown option " << a << "\n";
+      usage(std::cerr);
+      return 2;
+    } else {
+      inputs.push_back(a);
+    }
+  }
+  if (inputs.empty() || output.empty()) {
+    std::cerr << "hammer-train: needs recordings and -o FILE\n";
+    usage(std::cerr);
+    return 2;
+  }
+
+  std::vector<eval::SkippedFile> skipped;
+  const std::vector<std::string> files = eval::listRecordings(inputs, skipped);
+  for (const eval::SkippedFile& s : skipped)
+    std::cerr << "hammer-train: " << s.path << ": " << s.reason << "\n";
+  learned::CsvLabels csvLabels;
+  std::vector<learned::Demonstration> demos;
+  try {
+    for (const std::string& path : files)
+      demos.push_back(learned::loadDemonstration(path, options, csvLabels));
+  } catch (const Error& e) {
+    std::cerr << "hammer-train: " << e.what() << "\n";
+    return 1;
+  }
+  if (demos.empty()) {
+    std::cerr << "hammer-train: no recording to learn from\n";
+    return 1;
+  }
+  const learned::DemonstrationFormat format = demos.front().format;
+  for (const learned::Demonstration& d : demos) {
+    if (d.format != format) {
+      std::cerr << "hammer-train: " << d.path << " is not of the same format as " << demos.front().path
+                << "; learn from one format at a time\n";
+      return 1;
+    }
+  }
+
+  // The gestures: defaults per format, or the labels asked for.
+  std::vector<learned::GestureSpec> defaults;
+  if (format == learned::DemonstrationFormat::Msrc12) defaults = eval::msrc12Specs();
+  if (format == learned::DemonstrationFormat::Precog) defaults = eval::precogSpecs();
+  std::vector<const learned::Demonstration*> pointers;
+  for (const learned::Demonstration& d : demos) pointers.push_back(&d);
+  const std::map<int, std::size_t> counts = learned::instanceCounts(pointers);
+  if (format == learned::DemonstrationFormat::Csv) {
+    for (const auto& kv : counts) defaults.push_back({kv.first, csvLabels.nameOf(kv.first), true});
+  }
+  auto nameOf = [&](int label) {
+    for (const learned::GestureSpec& s : defaults) {
+      if (s.label == label) return s.name;
+    }
+    return format == learned::DemonstrationFormat::Msrc12 ? "G" + std::to_string(label)
+                                                          : csvLabels.nameOf(label);
+  };
+  auto toLabel = [&](const std::string& text, int& label) {
+    if (format == learned::DemonstrationFormat::Csv) {
+      auto it = csvLabels.numbers.find(text);
+      if (it != csvLabels.numbers.end()) {
+        label = it->second;
+        return true;
+      }
+    }
+    char* end = nullptr;
+    const long v = std::strtol(text.c_str(), &end, 10);
+    if (end == text.c_str() || *end != '\0') return false;
+    label = int(v);
+    return true;
+  };
+  std::vector<learned::GestureSpec> specs;
+  std::set<int> chosen;
+  for (const learned::GestureSpec& s : defaults) {
+    if (!labelsGiven && s.reported) specs.push_back(s);
+    if (!distractorsGiven && !s.reported) specs.push_back(s);
+  }
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const std::string& text : pass == 0 ? labelTexts : distractorTexts) {
+      int label = 0;
+      if (!toLabel(text, label)) {
+        std::cerr << "hammer-train: unknown label '" << text << "'\n";
+        return 2;
+      }
+      specs.push_back({label, nameOf(label), pass == 0});
+    }
+  }
+  for (const learned::GestureSpec& s : specs) {
+    if (!chosen.insert(s.label).second) {
+      std::cerr << "hammer-train: label " << s.label << " is asked for twice\n";
+      return 2;
+    }
+  }
+
+  try {
+    if (tune) {
+      std::vector<int> scored;
+      for (const learned::GestureSpec& s : specs) {
+        if (s.reported) scored.push_back(s.label);
+      }
+      eval::LearnedDecision additive, probabilistic;
+      double fa = 0, fp = 0;
+      eval::chooseDecision(pointers, specs, options, scored, additive, probabilistic, &fa, &fp);
+      options.decision.additiveOn = additive.on;
+      options.decision.additiveOff = additive.off;
+      options.decision.temperature = probabilistic.temperature;
+      options.decision.posteriorOn = probabilistic.on;
+      options.decision.posteriorOff = probabilistic.off;
+      std::cout << "tuned by leave-one-subject-out: additive on " << additive.on << " (macro-F1 " << fa
+                << "), probabilistic temperature " << probabilistic.temperature << ", on " << probabilistic.on
+                << " (macro-F1 " << fp << ")\n";
+    }
+    learned::ModelSet models = learned::train(pointers, specs, options);
+    models.comments.push_back("written by hammer-train " + std::to_string(HAMMER_VERSION_MAJOR) + "." +
+                              std::to_string(HAMMER_VERSION_MINOR) + "." +
+                              std::to_string(HAMMER_VERSION_PATCH) + " from " + std::to_string(demos.size()) +
+                              " recordings");
+    models.comments.push_back(tune ? "decision parameters chosen by leave-one-subject-out over them"
+                                   : "decision parameters: the defaults (docs/learning.md)");
+    learned::writeModelSet(output, models);
+    std::cout << "hammer-train: " << output << ": " << models.gestures.size() << " gesture pairs and '"
+              << models.null.name << "' (" << models.null.components.size() << " rest poses, "
+              << models.null.frames << " frames)\n";
+    for (const learned::GestureTemplate& g : models.gestures) {
+      std::cout << "  " << g.label << " " << g.name << ": " << g.instances << " demonstrations, "
+                << g.states.size() << " phase states, action point at phase " << g.actionPhase
+                << (g.reported ? "" : " (distractor)") << "\n";
+    }
+  } catch (const Error& e) {
+    std::cerr << "hammer-train: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
