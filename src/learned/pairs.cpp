@@ -255,7 +255,7 @@ ConfidenceFunction mixtureConfidence(const std::shared_ptr<PairShared>& shared, 
 
 }  // namespace
 
-LearnedPairs::LearnedPairs(Core& core, const ModelSet& models, ConfidenceMode mode)
+LearnedPairs::LearnedPairs(Core& core, const ModelSet& models, ConfidenceMode mode, double decay)
     : models_(models), mode_(mode) {
   validate(models_);
   const StringVector subscriptions = subscriptionsOf(models_.features);
@@ -263,6 +263,7 @@ LearnedPairs::LearnedPairs(Core& core, const ModelSet& models, ConfidenceMode mo
     auto shared = std::make_shared<PairShared>(models_.null.name, models_.features, models_.null.components);
     PairOptions options;
     options.confidence = mixtureConfidence(shared, mode_);
+    options.decay = decay;
     core.registerPair(SimpleInverseModel::make(models_.null.name, subscriptions,
                                                [](const State::KPtr& current, const State::KPtr&) {
                                                  Signals::Ptr s = Signals::make();
@@ -278,6 +279,7 @@ LearnedPairs::LearnedPairs(Core& core, const ModelSet& models, ConfidenceMode mo
     auto shared = std::make_shared<PairShared>(g.name, models_.features, g.states);
     PairOptions options;
     options.confidence = mixtureConfidence(shared, mode_);
+    options.decay = decay;
     core.registerPair(boost::make_shared<PhaseTracker>(g, shared, subscriptions),
                       mixtureForward(g.name + " template", shared, {}), options);
     names_.push_back(g.name);

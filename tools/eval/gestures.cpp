@@ -272,6 +272,8 @@ Recogniser::Recogniser(const GestureSet& set, std::size_t threads) : set_(set) {
     }
     PairOptions pair;
     pair.confidence = poseConfidence(g);
+    // The leak is the Core's decay rule (c <- leak c + gain): hammer-eval only reads.
+    pair.decay = set_.decision.leak;
     core_->registerPair(boost::make_shared<PoseInverse>(g, subscriptions, set_.decision.leak),
                         SimpleForwardModel::make(g.name + " body", followCommand), pair);
     if (!g.reported && g.gesture == 0 && restIndex_ < 0) restIndex_ = int(i);
@@ -306,13 +308,10 @@ bool Recogniser::step(const skeleton::Skeleton& frame) {
   if (history_.size() > lag) history_.erase(history_.begin());
 
   core_->step(state);
-  const ConfidenceMap confidences = core_->confidences();
+  core_->confidences(confidences_);
   const DecisionOptions& d = set_.decision;
-  for (std::size_t i = 0; i < set_.models.size(); ++i) {
-    const double c = confidences.at(set_.models[i].name);
-    evidence_[i] = c * (1.0 - d.leak);
-    core_->setConfidence(set_.models[i].name, c * d.leak);
-  }
+  // Pairs were registered in model order, so index i is model i.
+  for (std::size_t i = 0; i < set_.models.size(); ++i) evidence_[i] = confidences_[i] * (1.0 - d.leak);
 
   const double rest = restIndex_ >= 0 ? evidence_[std::size_t(restIndex_)] : 0.0;
   // A gesture re-arms when every pair reporting it is below the re-arming

@@ -12,7 +12,7 @@
  *     |        |        |        |        |        |          (G10 depends on it)
  *     +--------+--------+--------+--------+--------+-----------------+
  *                                      |
- *                confidences (leaky: x leak after every step)
+ *                confidences (PairOptions::decay = leak)
  *                                      |
  *      decision layer (firing level, dwell, hysteresis, refractory
  *                      period, above the rest pair)
@@ -46,10 +46,10 @@
  * fell below the re-arming level since its last event: hysteresis) and the
  * refractory period since its last event is over. So an instance fires once.
  *
- * After each step the decision layer multiplies every confidence by
- * `leak` (Core::setConfidence), so a confidence is an exponentially weighted
- * sum of the recent gains; the *evidence* of a pair is that sum times
- * (1 − leak), in [0, 1].
+ * Every pair's confidence decays by `leak` per step (PairOptions::decay:
+ * c ← leak·c + gain), so a confidence is an exponentially weighted sum of
+ * the recent gains; the *evidence* of a pair is that sum times (1 − leak),
+ * in [0, 1]. The decision layer only reads the confidences.
  */
 #include <cstddef>
 #include <memory>
@@ -177,6 +177,7 @@ class Recogniser {
   std::vector<skeleton::Skeleton> history_;  // the last velocityFrames frames, oldest first
   std::vector<Event> newEvents_;
   std::vector<double> evidence_;
+  std::vector<double> confidences_;  // the Core's snapshot, by registration order
   // Per reported gesture (index into reportedGestures()): the decision state.
   std::vector<bool> armed_;
   std::vector<std::size_t> lastEvent_;

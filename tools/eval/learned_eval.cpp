@@ -11,19 +11,6 @@ namespace eval {
 
 namespace {
 
-// The additive mode's leak: every confidence is multiplied by @p leak after
-// each step, so that it is an exponentially weighted sum of the recent gains.
-// The only place where hammer-eval writes confidences back into a Core.
-void leakConfidences(Core& core, const StringVector& names, double leak, const ConfidenceMap& confidences,
-                     std::vector<double>& evidence) {
-  evidence.resize(names.size());
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    const double c = confidences.at(names[i]);
-    evidence[i] = c * (1.0 - leak);
-    core.setConfidence(names[i], c * leak);
-  }
-}
-
 Core::Ptr singleThreadCore() {
   CoreOptions options;
   options.threads = 1;
@@ -35,11 +22,12 @@ Core::Ptr singleThreadCore() {
 LearnedTrace runLearned(const learned::Demonstration& demo, const learned::ModelSet& models) {
   Core::Ptr probabilistic = singleThreadCore(), additive = singleThreadCore();
   learned::LearnedPairs logPairs(*probabilistic, models, learned::ConfidenceMode::Probabilistic);
-  learned::LearnedPairs gainPairs(*additive, models, learned::ConfidenceMode::Additive);
+  // The additive mode's leak is the Core's decay rule: c <- leak c + gain.
+  learned::LearnedPairs gainPairs(*additive, models, learned::ConfidenceMode::Additive, models.decision.leak);
   const StringVector& names = logPairs.names();
   LearnedTrace t;
   learned::StateBuilder builder(models.velocityFrames);
-  std::vector<double> before(names.size(), 0.0), row(names.size()), evidence, progress;
+  std::vector<double> before(names.size(), 0.0), row(names.size()), evidence(names.size()), progress, now;
   for (const skeleton::Skeleton& frame : demo.frames) {
     const State::Ptr state = builder.next(frame);
     probabilistic->step(state);
@@ -47,13 +35,13 @@ LearnedTrace runLearned(const learned::Demonstration& demo, const learned::Model
     // A probabilistic pair's confidence is its running log-evidence; the
     // increment is the log-likelihood of this frame (0 at the first frame,
     // which has no prediction to score yet).
-    const ConfidenceMap c = probabilistic->confidences();
+    probabilistic->confidences(now);
     for (std::size_t i = 0; i < names.size(); ++i) {
-      const double now = c.at(names[i]);
-      row[i] = now - before[i];
-      before[i] = now;
+      row[i] = now[i] - before[i];
+      before[i] = now[i];
     }
-    leakConfidences(*additive, names, models.decision.leak, additive->confidences(), evidence);
+    additive->confidences(now);
+    for (std::size_t i = 0; i < names.size(); ++i) evidence[i] = now[i] * (1.0 - models.decision.leak);
     logPairs.progress(progress);
     t.times.push_back(frame.time);
     t.logLikelihood.push_back(row);

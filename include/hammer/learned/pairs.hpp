@@ -95,10 +95,13 @@ struct PairShared;
 class LearnedPairs {
  public:
   /**
+   * @param decay PairOptions::decay of every pair: 1 (the paper's sum, and
+   *   the running log-evidence in the probabilistic mode) or the additive
+   *   mode's DecisionParameters::leak
    * @throws UsageError if @p models is invalid (validate())
    * @throws RegistrationError if a pair name is already registered in @p core
    */
-  LearnedPairs(Core& core, const ModelSet& models, ConfidenceMode mode);
+  LearnedPairs(Core& core, const ModelSet& models, ConfidenceMode mode, double decay = 1.0);
   ~LearnedPairs();
   LearnedPairs(const LearnedPairs&) = delete;
   LearnedPairs& operator=(const LearnedPairs&) = delete;
