@@ -93,18 +93,23 @@ struct PairShared {
     }
   }
 
+  // sum_d z_kd^2 of @p v under state @p k.
+  double squaredDistance(std::size_t k, const std::vector<double>& v) const {
+    const double* m = &mean[k * dims];
+    const double* iv = &invVar[k * dims];
+    double q = 0;
+    for (std::size_t d = 0; d < dims; ++d) {
+      const double e = v[d] - m[d];
+      q += e * e * iv[d];
+    }
+    return q;
+  }
+
   // Per state: log N(x; mean_k, var_k) into scratch; returns the largest.
   double logDensities(const std::vector<double>& v) {
     double best = -std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < states; ++k) {
-      const double* m = &mean[k * dims];
-      const double* iv = &invVar[k * dims];
-      double q = 0;
-      for (std::size_t d = 0; d < dims; ++d) {
-        const double e = v[d] - m[d];
-        q += e * e * iv[d];
-      }
-      scratch[k] = logNorm[k] - 0.5 * q;
+      scratch[k] = logNorm[k] - 0.5 * squaredDistance(k, v);
       best = std::max(best, scratch[k]);
     }
     return best;
@@ -122,15 +127,7 @@ struct PairShared {
   double similarity(const std::vector<double>& v, const std::vector<double>& w) {
     double s = 0;
     for (std::size_t k = 0; k < states; ++k) {
-      if (w[k] <= 0) continue;
-      const double* m = &mean[k * dims];
-      const double* iv = &invVar[k * dims];
-      double q = 0;
-      for (std::size_t d = 0; d < dims; ++d) {
-        const double e = v[d] - m[d];
-        q += e * e * iv[d];
-      }
-      s += w[k] * std::exp(-0.5 * q / double(dims));
+      if (w[k] > 0) s += w[k] * std::exp(-0.5 * squaredDistance(k, v) / double(dims));
     }
     return s;
   }
