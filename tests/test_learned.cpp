@@ -13,6 +13,7 @@
 #include <hammer/learned/posterior.hpp>
 #include <hammer/learned/training.hpp>
 #include <hammer/skeleton/features.hpp>
+#include <hammer/skeleton/writer.hpp>
 
 using namespace HAMMER;
 using namespace HAMMER::learned;
@@ -263,4 +264,101 @@ TEST(Training, CsvLabels) {
   EXPECT_TRUE(isNullLabel(""));
   EXPECT_TRUE(isNullLabel("rest"));
   EXPECT_FALSE(isNullLabel("wave"));
+}
+
+namespace {
+
+// A synthetic stick figure (made up here, not a recording) of height
+// @p scale (1 = an adult of about 1.75 m) facing the sensor 2.5 m away;
+// @p raise from 0 (right arm hanging) to 1 (right hand straight up).
+skeleton::Skeleton stickFigure(double time, double scale, double raise) {
+  using skeleton::Joint;
+  skeleton::Skeleton s;
+  s.time = time;
+  auto at = [&](Joint j, double x, double y, double z) { s.set(j, {x * scale, y * scale, 2.5 + z * scale}); };
+  at(Joint::HipCenter, 0, 1.0, 0);
+  at(Joint::Spine, 0, 1.15, 0);
+  at(Joint::ShoulderCenter, 0, 1.4, 0);
+  at(Joint::Head, 0, 1.6, 0);
+  at(Joint::LeftShoulder, -0.2, 1.4, 0);
+  at(Joint::LeftElbow, -0.22, 1.12, 0);
+  at(Joint::LeftWrist, -0.23, 0.88, 0);
+  at(Joint::LeftHand, -0.23, 0.8, 0);
+  at(Joint::RightShoulder, 0.2, 1.4, 0);
+  // The right arm swings up in the side plane, straight.
+  const double a = raise * 3.0;  // radians from hanging
+  at(Joint::RightElbow, 0.2 + 0.28 * std::sin(a), 1.4 - 0.28 * std::cos(a), 0);
+  at(Joint::RightWrist, 0.2 + 0.52 * std::sin(a), 1.4 - 0.52 * std::cos(a), 0);
+  at(Joint::RightHand, 0.2 + 0.6 * std::sin(a), 1.4 - 0.6 * std::cos(a), 0);
+  at(Joint::LeftHip, -0.1, 1.0, 0);
+  at(Joint::RightHip, 0.1, 1.0, 0);
+  at(Joint::LeftKnee, -0.1, 0.55, 0);
+  at(Joint::RightKnee, 0.1, 0.55, 0);
+  at(Joint::LeftAnkle, -0.1, 0.1, 0);
+  at(Joint::RightAnkle, 0.1, 0.1, 0);
+  at(Joint::LeftFoot, -0.1, 0.05, -0.1);
+  at(Joint::RightFoot, 0.1, 0.05, -0.1);
+  return s;
+}
+
+// Writes a synthetic labelled recording in the project's CSV format: rest,
+// then a raise of the right arm labelled "raise", repeated.
+void writeRaises(const std::string& path, double scale, int framesPerRaise) {
+  std::vector<skeleton::Joint> joints;
+  for (std::size_t j = 0; j < skeleton::kJointCount; ++j) joints.push_back(skeleton::Joint(j));
+  skeleton::CsvSkeletonWriter w(path, joints, {"label"}, {"synthetic recording of the unit tests"});
+  double t = 0;
+  for (int rep = 0; rep < 6; ++rep) {
+    for (int f = 0; f < 20; ++f, t += 1.0 / 30) w.write(stickFigure(t, scale, 0.0), {""});
+    for (int f = 0; f < framesPerRaise; ++f, t += 1.0 / 30) {
+      w.write(stickFigure(t, scale, double(f) / double(framesPerRaise - 1)), {"raise"});
+    }
+    for (int f = 0; f < 10; ++f, t += 1.0 / 30) w.write(stickFigure(t, scale, 1.0 - f / 10.0), {"rest"});
+  }
+  w.flush();
+}
+
+}  // namespace
+
+TEST(Training, FromLabelledCsvRecordingsToAPairThatGeneralisesAcrossBodySizes) {
+  const std::string dir = ::testing::TempDir();
+  writeRaises(dir + "/raise_tall.csv", 1.1, 15);
+  writeRaises(dir + "/raise_short.csv", 0.85, 25);
+  TrainOptions options;
+  CsvLabels labels;
+  const Demonstration tall = loadDemonstration(dir + "/raise_tall.csv", options, labels);
+  const Demonstration shortOne = loadDemonstration(dir + "/raise_short.csv", options, labels);
+  EXPECT_EQ(tall.format, DemonstrationFormat::Csv);
+  EXPECT_EQ(tall.instances.size(), 6u);
+  EXPECT_EQ(labels.nameOf(tall.instances[0].label), "raise");
+  const ModelSet m = train({&tall, &shortOne}, {{labels.numberOf("raise"), "raise", true}}, options);
+  std::stringstream file;
+  writeModelSet(file, m);
+  const ModelSet loaded = readModelSet(file, "memory");
+
+  // A third, medium-sized synthetic person at another speed: the learned
+  // pair leads the posterior during the raise, rest leads at rest.
+  Core::Ptr core = Core::make(CoreOptions());
+  LearnedPairs pairs(*core, loaded, ConfidenceMode::Probabilistic);
+  PairPosterior posterior(2, loaded.decision.switchProbability, loaded.decision.temperature);
+  StateBuilder states(loaded.velocityFrames);
+  std::vector<double> c, before(2, 0.0), l(2), progress;
+  double t = 0;
+  for (int f = 0; f < 40; ++f, t += 1.0 / 30) {
+    core->step(states.next(stickFigure(t, 0.95, f < 20 ? 0.0 : (f - 20) / 19.0)));
+    core->confidences(c);
+    for (std::size_t i = 0; i < 2; ++i) {
+      l[i] = c[i] - before[i];
+      before[i] = c[i];
+    }
+    const std::vector<double>& p = posterior.update(l);
+    pairs.progress(progress);
+    if (f == 19) {
+      EXPECT_GT(p[0], 0.5) << "at rest";
+    }
+    if (f == 39) {
+      EXPECT_GT(p[1], 0.5) << "at the end of the raise";
+      EXPECT_GT(progress[1], 0.5);
+    }
+  }
 }

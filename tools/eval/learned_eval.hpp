@@ -9,6 +9,7 @@
  * if the recording were replayed for each.
  */
 #include <cstddef>
+#include <map>
 #include <string>
 #include <vector>
 

@@ -165,9 +165,15 @@ int main(int argc, char** argv) {
   };
   std::vector<learned::GestureSpec> specs;
   std::set<int> chosen;
+  // Defaults without a demonstration are left out (and said so); asked-for
+  // labels without one are an error of train().
   for (const learned::GestureSpec& s : defaults) {
-    if (!labelsGiven && s.reported) specs.push_back(s);
-    if (!distractorsGiven && !s.reported) specs.push_back(s);
+    if ((s.reported && labelsGiven) || (!s.reported && distractorsGiven)) continue;
+    if (counts.count(s.label) == 0) {
+      std::cerr << "hammer-train: no demonstration of " << s.label << " '" << s.name << "': not learned\n";
+      continue;
+    }
+    specs.push_back(s);
   }
   for (int pass = 0; pass < 2; ++pass) {
     for (const std::string& text : pass == 0 ? labelTexts : distractorTexts) {
