@@ -19,6 +19,17 @@ namespace {
 
 std::string dataDir(const char* name) { return std::string(HAMMER_SHARED_DATA_DIR) + "/" + name; }
 
+// The cross-validation of @p dir on two threads, its report printed to the test log.
+CrossValidationRun crossValidated(const std::string& dir) {
+  RunOptions options;
+  options.threads = 2;
+  const CrossValidationRun run = crossValidate({dir}, options);
+  std::ostringstream text;
+  writeCrossValidationText(text, run);
+  std::cout << text.str();
+  return run;
+}
+
 }  // namespace
 
 TEST(EvalDevelopment, Msrc12RecordingsAndActionPoints) {
@@ -37,12 +48,7 @@ TEST(EvalDevelopment, Msrc12RecordingsAndActionPoints) {
 TEST(EvalDevelopment, Msrc12LeaveOneSubjectOut) {
   const std::string dir = dataDir("msrc12");
   if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " is absent";
-  RunOptions options;
-  options.threads = 2;
-  const CrossValidationRun run = crossValidate({dir}, options);
-  std::ostringstream text;
-  writeCrossValidationText(text, run);
-  std::cout << text.str();
+  const CrossValidationRun run = crossValidated(dir);
   EXPECT_TRUE(run.skipped.empty());
   const CrossValidation& cv = run.msrc12;
   ASSERT_EQ(cv.subjects.size(), 12u);
@@ -58,12 +64,7 @@ TEST(EvalDevelopment, Msrc12LeaveOneSubjectOut) {
 TEST(EvalDevelopment, PrecogLeaveOnePersonOut) {
   const std::string dir = dataDir("precog2016");
   if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " is absent";
-  RunOptions options;
-  options.threads = 2;
-  const CrossValidationRun run = crossValidate({dir}, options);
-  std::ostringstream text;
-  writeCrossValidationText(text, run);
-  std::cout << text.str();
+  const CrossValidationRun run = crossValidated(dir);
   const CrossValidation& cv = run.precog;
   ASSERT_EQ(cv.subjects.size(), 4u);
   EXPECT_EQ(cv.probabilistic.tight.items(), 48u);
