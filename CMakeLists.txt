@@ -25,6 +25,9 @@ option(HAMMER_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${HAMMER_TO
 option(HAMMER_BUILD_TOOLS "Build the evaluation tool (hammer-eval)" ${HAMMER_TOP_LEVEL})
 option(HAMMER_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(HAMMER_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# The Python module `hammer` (python/): on by default when pybind11 and Python 3 are found.
+include(python/detect.cmake)
+option(HAMMER_WITH_PYTHON "Build the Python module hammer (pybind11)" ${HAMMER_PYTHON_FOUND})
 set(HAMMER_SANITIZE "" CACHE STRING "Sanitizers to build with: empty, 'address;undefined' or 'thread'")
 
 # Release by default for a build of HAMMER itself; a parent project keeps its own choice.
@@ -96,4 +99,9 @@ if(HAMMER_BUILD_BENCHMARKS)
 endif()
 if(HAMMER_BUILD_FUZZERS)
   add_subdirectory(fuzz)
+endif()
+
+# --------------------------------------------------------------------- python
+if(HAMMER_WITH_PYTHON)
+  add_subdirectory(python)
 endif()
