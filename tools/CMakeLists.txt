@@ -1,4 +1,5 @@
-# The programs beside the library: the evaluation tool (hammer-eval) and the
-# soak program.
+# The programs beside the library: the evaluation tool (hammer-eval), the
+# learning tool (hammer-train) and the soak program.
 add_subdirectory(eval)
+add_subdirectory(train)
 add_subdirectory(soak)
