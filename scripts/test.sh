@@ -28,6 +28,7 @@ build="$root/build"
 echo "== build (Release, warnings are errors)"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHAMMER_WARNINGS_AS_ERRORS=ON \
   -DHAMMER_BUILD_TESTS=ON -DHAMMER_BUILD_EXAMPLES=ON -DHAMMER_BUILD_BENCHMARKS=ON -DHAMMER_BUILD_TOOLS=ON \
+  -DHAMMER_WITH_PYTHON=ON -DPython3_EXECUTABLE=/usr/bin/python3 \
   ${HAMMER_DATA_DIR:+-DHAMMER_DATA_DIR="$HAMMER_DATA_DIR"} >/dev/null
 cmake --build "$build" -j"$jobs"
 
@@ -47,8 +48,18 @@ if has_stage eval; then
   data="${HAMMER_DATA_DIR:-$root/../shared/data}"
   if [ -d "$data" ]; then
     echo "== evaluation on the development recordings"
-    "$build/hammer-eval" "$data/msrc12" --json "$build/eval-msrc12.json" --svg "$build/eval-msrc12.svg"
-    "$build/hammer-eval" "$data/precog2016" --json "$build/eval-precog2016.json"
+    # The development figures: leave-one-subject-out (docs/evaluation.md).
+    "$build/hammer-eval" "$data/msrc12" --cross-validate subject --threads "$jobs" \
+      --json "$build/eval-cv-msrc12.json"
+    "$build/hammer-eval" "$data/precog2016" --cross-validate subject --threads "$jobs" \
+      --json "$build/eval-cv-precog2016.json"
+    # Learning from demonstrations, and the learned pairs loaded back by hammer-eval.
+    "$build/hammer-train" "$data/msrc12" -o "$build/models-msrc12.txt"
+    "$build/hammer-train" "$data/precog2016" -o "$build/models-precog2016.txt"
+    "$build/hammer-eval" "$data/msrc12" --models "$build/models-msrc12.txt" \
+      --json "$build/eval-msrc12.json" --svg "$build/eval-msrc12.svg"
+    "$build/hammer-eval" "$data/precog2016" --models "$build/models-precog2016.txt" \
+      --json "$build/eval-precog2016.json"
   else
     echo "== evaluation skipped: no recordings at $data"
   fi

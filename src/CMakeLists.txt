@@ -35,3 +35,8 @@ hammer_library(hammer_skeleton skeleton
   skeleton/skeleton.cpp
   skeleton/writer.cpp)
 target_link_libraries(hammer_skeleton PUBLIC hammer PRIVATE $<BUILD_INTERFACE:hammer_build_flags>)
+
+# Learned gesture pairs (hammer::learned), on top of the skeleton library.
+add_subdirectory(learned)
+# Text formatting shared by the tools' reports and the examples' plots (internal).
+add_subdirectory(util)
