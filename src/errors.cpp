@@ -104,4 +104,7 @@ ParseError::ParseError(const std::string& file, std::size_t line, std::size_t co
       column_(column),
       reason_(message) {}
 
+SourceError::SourceError(const std::string& source, const std::string& message)
+    : Error(source + ": " + message), source_(source), reason_(message) {}
+
 }  // namespace HAMMER

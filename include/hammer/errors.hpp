@@ -14,6 +14,7 @@
  *           PredictionError        a prediction lacks a subscribed aspect
  *           NonFiniteConfidenceError
  *         ParseError               malformed recording or label file
+ *         SourceError              a live source cannot go on (socket, stream)
  *
  * Every error carries its context as fields as well as in what(), so that
  * programs can react to it without parsing messages.
@@ -149,6 +150,23 @@ class ParseError : public Error {
   std::string file_;
   std::size_t line_;
   std::size_t column_;
+  std::string reason_;
+};
+
+/**
+ * A live source (a socket, a stream) cannot go on: an address that cannot
+ * be bound, a read that fails. Malformed data is a ParseError instead.
+ */
+class SourceError : public Error {
+ public:
+  SourceError(const std::string& source, const std::string& message);
+  /** The source's name, e.g. "udp://127.0.0.1:7000". */
+  const std::string& source() const { return source_; }
+  /** The message without the source prefix. */
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string source_;
   std::string reason_;
 };
 

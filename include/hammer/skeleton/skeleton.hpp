@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -140,6 +141,11 @@ struct Skeleton {
   std::array<JointSample, kJointCount> joints{};
   /** Per-frame label when the format has one (PRECOG action number), else -1. */
   int label = -1;
+  /**
+   * Tracking id of the body (the CSV `body` column, a tracker's person id);
+   * 0 when the format has none.
+   */
+  std::int64_t body = 0;
 
   const JointSample& operator[](Joint joint) const { return joints[jointIndex(joint)]; }
   JointSample& operator[](Joint joint) { return joints[jointIndex(joint)]; }
@@ -160,7 +166,7 @@ struct Skeleton {
   /** Number of tracked joints. */
   std::size_t trackedCount() const;
 
-  /** Resets to the default: time 0, label -1, every joint untracked. */
+  /** Resets to the default: time 0, label -1, body 0, every joint untracked. */
   void clear() { *this = Skeleton(); }
 };
 

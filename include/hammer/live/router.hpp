@@ -1,0 +1,138 @@
+#pragma once
+
+/** @file
+ * One model bank per tracked person.
+ *
+ *     SkeletonSource ──Frame──> BodyRouter ──> bank of body 0 (its own Core) ──┐
+ *                                          ──> bank of body 7 (its own Core) ──┼──> EventSink
+ *                                          ──> ...                           ──┘
+ *
+ * The router creates a bank (BankFactory) for a body at its first frame,
+ * hands each body only its own frames, retires a body whose last frame is
+ * older than RouterOptions::absence (measured on the frames' timestamps, so
+ * a replay in simulated time behaves as the live run), and holds at most
+ * RouterOptions::maxBodies banks: a new body at the cap retires the body
+ * absent the longest first, with a notice to the sink. Every event a bank
+ * emits carries its body id.
+ *
+ * Why a Core per body rather than every body's pairs in one Core: a Core
+ * cannot unregister pairs, so bodies that come and go would need the whole
+ * Core rebuilt; a body's frames arrive on their own, while one Core steps
+ * all its pairs on every State; and the measured cost per frame is lower
+ * (docs/live.md, "Model banks").
+ *
+ * Thread safety: push(), expire() and finish() are called by one thread at
+ * a time (the thread that reads the source); the banks and the sink run on
+ * it. bodies() and stats() may be called from any thread.
+ */
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include <hammer/live/events.hpp>
+#include <hammer/live/source.hpp>
+
+namespace HAMMER {
+namespace live {
+
+/**
+ * The models of one body: it receives that body's frames in timestamp
+ * order and emits its events.
+ */
+class BodyBank {
+ public:
+  virtual ~BodyBank();
+  /**
+   * One frame of the body (frame.skeleton.time never earlier than the
+   * previous one's). Emits any event it completes to @p sink.
+   * @throws Error if the frame cannot be used (the router reports it and goes on)
+   */
+  virtual void frame(const Frame& frame, EventSink& sink) = 0;
+  /** The body is being retired: emit what is complete (default: nothing). */
+  virtual void retire(EventSink& sink);
+};
+
+/** Makes the bank of a body the router has not seen (or has retired). */
+typedef std::function<std::unique_ptr<BodyBank>(std::int64_t body)> BankFactory;
+
+/** Settings of a BodyRouter. */
+struct RouterOptions {
+  /** Seconds of frame time without a frame of a body before it is retired (> 0). */
+  double absence = 2.0;
+  /** Largest number of bodies tracked at once (>= 1). */
+  std::size_t maxBodies = 8;
+};
+
+/** Counters of a router since construction. */
+struct RouterStats {
+  std::uint64_t frames = 0;      ///< frames given to a bank
+  std::uint64_t created = 0;     ///< banks created
+  std::uint64_t retired = 0;     ///< banks retired, for any reason
+  std::uint64_t capacity = 0;    ///< of which because of RouterOptions::maxBodies
+  std::uint64_t outOfOrder = 0;  ///< frames older than their body's previous frame (ignored)
+  std::uint64_t failed = 0;      ///< frames a bank threw on (reported, ignored)
+};
+
+/** Routes frames to one bank per body (see the file comment). */
+class BodyRouter {
+ public:
+  /**
+   * @param sink receives every event and lifecycle change; it must outlive the router
+   * @throws UsageError if options.absence is not positive or options.maxBodies is 0
+   */
+  BodyRouter(const BankFactory& factory, EventSink& sink, const RouterOptions& options = RouterOptions());
+  /** Retires the remaining bodies (RetireReason::End) unless finish() did. */
+  ~BodyRouter();
+  BodyRouter(const BodyRouter&) = delete;
+  BodyRouter& operator=(const BodyRouter&) = delete;
+
+  /**
+   * Routes one frame: retires the bodies absent for longer than the absence
+   * at this frame's timestamp, creates the body's bank if needed, and
+   * passes the frame to it. A frame older than its body's previous frame is
+   * counted and ignored with a notice.
+   */
+  void push(const Frame& frame);
+
+  /** Retires the bodies absent for longer than the absence at timestamp @p now. */
+  void expire(double now);
+
+  /** Retires every body (RetireReason::End) and flushes the sink. */
+  void finish();
+
+  /** Bodies tracked now. */
+  std::size_t bodies() const;
+  RouterStats stats() const;
+  const RouterOptions& options() const { return options_; }
+
+ private:
+  struct Body {
+    std::int64_t id;
+    double lastSeen;
+    std::unique_ptr<BodyBank> bank;
+  };
+  void retire(std::size_t index, double now, RetireReason reason);
+
+  BankFactory factory_;
+  EventSink& sink_;
+  RouterOptions options_;
+  std::vector<Body> bodies_;  // at most maxBodies; searched linearly (a handful)
+  mutable std::mutex statsMutex_;
+  RouterStats stats_;
+  bool finished_ = false;
+};
+
+/**
+ * Reads @p source to its end and routes every frame, reporting malformed
+ * input to the router's sink; then finishes the router. Returns when the
+ * source ends (or is closed from another thread).
+ * @throws what the source's next() throws when it cannot go on
+ */
+void run(SkeletonSource& source, BodyRouter& router, EventSink& sink);
+
+}  // namespace live
+}  // namespace HAMMER
