@@ -113,6 +113,7 @@ if(HAMMER_BUILD_EXAMPLES)
     examples/macarena/confidence.cpp
     examples/macarena/dance.cpp
     examples/macarena/macarena.cpp
+    examples/macarena/recogniser.cpp
     examples/macarena/runner.cpp
     examples/macarena/svg_plot.cpp)
   target_include_directories(hammer_macarena PUBLIC ${PROJECT_SOURCE_DIR}/examples)

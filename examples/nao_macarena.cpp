@@ -16,13 +16,13 @@
 //                              |
 //                        macarena_dance   (FSM over (left pose, right pose))
 //
-// Run:  hammer_nao_macarena [recording] [--threads N] [--svg out.svg] [--interval 15]
+// Run:  hammer_nao_macarena [recording|-] [--threads N] [--svg out.svg] [--interval 0.5] [--help]
 // Default recording: examples/data/macarena_synthetic.csv (synthetic).
 //
 // Expected output on the shipped recording (shortened; 96 interval lines in all):
 //
 //     HAMMER Macarena: Nao on .../examples/data/macarena_synthetic.csv
-//       11 pairs in 2 levels, 1 thread(s), decision every 15 frames
+//       11 pairs in 2 levels, 1 thread(s), decision every 0.500 s of frame time
 //
 //       #    frames        time (s)       left       right      | truth left  truth right | correct
 //         0  0-14        0.00-0.47      resting    resting    | resting     resting     | ok ok
@@ -48,11 +48,16 @@
 int main(int argc, char** argv) {
   using namespace HAMMER::macarena;
   MacarenaOptions options;
+  bool help = false;
   try {
-    options = parseArguments(argc, argv, defaultRecordingPath());
+    options = parseArguments(argc, argv, defaultRecordingPath(), &help);
   } catch (const HAMMER::UsageError& e) {
     std::cerr << e.what() << "\n" << usage(argv[0]);
     return 2;
+  }
+  if (help) {
+    std::cout << usage(argv[0]);
+    return 0;
   }
   try {
     nao::NaoRobot nao;

@@ -178,26 +178,64 @@ TEST(IntervalRule, BestPoseTakesTheHighestConfidencePerArm) {
   EXPECT_EQ(bestPose(c, Arm::Right), Pose::Resting);
 }
 
-TEST(IntervalRule, DecidesEveryNFrames) {
-  EXPECT_THROW(IntervalDecider(0), UsageError);
-  IntervalDecider decider(3);
-  ConfidenceMap c;
-  for (const std::string& n : allPairNames()) c[n] = 0.0;
-  c["left_extended"] = 1.0;
-  c["right_to_head"] = 1.0;
-  IntervalDecision d;
-  std::vector<std::size_t> decidedAt;
+TEST(IntervalRule, CutsIntervalsOnTimestamps) {
+  EXPECT_THROW(IntervalClock(0), UsageError);
+  EXPECT_THROW(IntervalClock(-1), UsageError);
+  // 0.3 s intervals, frames every 0.1 s from t = 5: intervals of three frames.
+  IntervalClock clock(0.3);
+  std::vector<std::size_t> closedAt;
   for (std::size_t frame = 0; frame < 10; ++frame) {
-    if (decider.add(c, d)) {
-      decidedAt.push_back(frame);
-      EXPECT_EQ(d.lastFrame, frame);
-      EXPECT_EQ(d.firstFrame, frame - 2);
-      EXPECT_EQ(d.index, frame / 3);
-      EXPECT_EQ(d.figure, F(E, H));
+    if (clock.add(5.0 + 0.1 * static_cast<double>(frame))) {
+      closedAt.push_back(frame);
+      EXPECT_EQ(clock.closed().lastFrame, frame - 1);
+      EXPECT_EQ(clock.closed().firstFrame, frame - 3);
+      EXPECT_EQ(clock.closed().index, frame / 3 - 1);
+      EXPECT_NEAR(clock.closed().startTime, 5.0 + 0.1 * static_cast<double>(frame - 3), 1e-12);
+      EXPECT_NEAR(clock.closed().endTime, 5.0 + 0.1 * static_cast<double>(frame - 1), 1e-12);
     }
   }
-  EXPECT_EQ(decidedAt, (std::vector<std::size_t>{2, 5, 8}));
-  EXPECT_EQ(decider.frames(), 10u);
+  // The frame that opens an interval closes the previous one.
+  EXPECT_EQ(closedAt, (std::vector<std::size_t>{3, 6, 9}));
+  EXPECT_EQ(clock.frames(), 10u);
+  EXPECT_EQ(clock.openFrames(), 1u);
+  EXPECT_THROW(clock.add(5.0), UsageError);  // time goes backwards
+}
+
+TEST(IntervalRule, DroppedFramesDoNotShiftTheIntervals) {
+  // 30 Hz, 0.5 s: without drops frames 15, 30, 45 open intervals 1, 2, 3.
+  // Dropping frames 14, 15 and 29 leaves the boundaries where they were.
+  IntervalClock clock(0.5);
+  std::vector<std::size_t> opened;
+  for (std::size_t frame = 0; frame < 50; ++frame) {
+    if (frame == 14 || frame == 15 || frame == 29) continue;
+    if (clock.add(static_cast<double>(frame) / 30.0)) opened.push_back(frame);
+  }
+  EXPECT_EQ(opened, (std::vector<std::size_t>{16, 30, 45}));
+}
+
+TEST(IntervalRule, AGapSkipsIntervalNumbers) {
+  IntervalClock clock(0.5);
+  EXPECT_FALSE(clock.add(0.0));
+  EXPECT_FALSE(clock.add(0.2));
+  EXPECT_TRUE(clock.add(2.1));  // intervals 1 to 3 have no frame
+  EXPECT_EQ(clock.closed().index, 0u);
+  EXPECT_TRUE(clock.add(2.6));
+  EXPECT_EQ(clock.closed().index, 4u);
+}
+
+TEST(IntervalRule, DecidesTheMostConfidentPairOfEachArm) {
+  ConfidenceMap c;
+  for (const std::string& n : allPairNames()) c[n] = 0.0;
+  c["left_extended"] = 3.0;
+  c["right_to_head"] = 1.5;
+  IntervalDecision interval;
+  interval.firstFrame = 10;
+  interval.lastFrame = 12;
+  const IntervalDecision d = decideInterval(interval, c);
+  EXPECT_EQ(d.figure, F(E, H));
+  EXPECT_DOUBLE_EQ(d.leftConfidence, 1.0);  // 3 over 3 frames
+  EXPECT_DOUBLE_EQ(d.rightConfidence, 0.5);
+  EXPECT_EQ(d.firstFrame, 10u);
 }
 
 namespace {
@@ -229,8 +267,9 @@ void registerScriptedPairs(Core& core) {
   }
 }
 
-State::KPtr figureState(const Figure& f) {
+State::KPtr figureState(const Figure& f, double time) {
   State::Ptr s = State::make();
+  s->put<double>(kTimeAspect, time);
   s->put<int>("figure_left", static_cast<int>(poseIndex(f.left)));
   s->put<int>("figure_right", static_cast<int>(poseIndex(f.right)));
   return s;
@@ -250,7 +289,7 @@ TEST_P(DanceModelThreads, ReportsEachCompletePerformanceThroughTheHierarchy) {
   core->setConfidenceFunction([](const std::string&, const State&, const State&) { return 0.0; });
   registerScriptedPairs(*core);
   DanceOptions danceOptions;
-  danceOptions.interval = 5;
+  danceOptions.interval = 0.5;  // 5 frames at 10 Hz
   const DanceModel::Ptr model = DanceModel::registerWith(*core, danceOptions);
   EXPECT_EQ(core->levels(), 2u);
 
@@ -262,31 +301,35 @@ TEST_P(DanceModelThreads, ReportsEachCompletePerformanceThroughTheHierarchy) {
   std::future<DanceDetection> firstDetection = first.get_future();
 
   // Two performances with a partial one in between; each figure held 2
-  // intervals of 5 frames; the confidences are reset after every decision.
+  // intervals of 5 frames at 10 Hz; the confidences are reset before every
+  // frame that opens an interval, as MacarenaRecogniser does. One frame more
+  // at the end opens the interval that closes the last one.
   const Figures full = dance(2);
   const Figures partial(full.begin(), full.begin() + 10);
   const Figures script = concat({full, Figures(2, F(R, R)), partial, full});
-  IntervalDecider decider(5);
-  std::vector<Figure> decided;
+  IntervalClock clock(0.5);
+  std::size_t frame = 0;
+  const auto stepFrame = [&](const Figure& f) {
+    const double time = static_cast<double>(frame++) / 10.0;
+    if (clock.add(time)) core->resetConfidences();
+    core->step(figureState(f, time));
+  };
   for (const Figure& f : script) {
-    for (int frame = 0; frame < 5; ++frame) {
-      core->step(figureState(f));
-      IntervalDecision d;
-      if (decider.add(core->confidences(), d)) {
-        decided.push_back(d.figure);
-        core->resetConfidences();
-      }
-    }
+    for (int k = 0; k < 5; ++k) stepFrame(f);
   }
+  stepFrame(F(R, R));
+
   // Only the very first frame has no prediction to evaluate; every later
   // frame adds 1 to the pairs of its figure, so the decisions follow the
   // script exactly.
-  ASSERT_EQ(decided.size(), script.size());
-  EXPECT_EQ(decided, script);
-
   const std::vector<IntervalDecision> modelDecisions = model->decisions();
   ASSERT_EQ(modelDecisions.size(), script.size());
-  for (std::size_t i = 0; i < script.size(); ++i) EXPECT_EQ(modelDecisions[i].figure, script[i]);
+  for (std::size_t i = 0; i < script.size(); ++i) {
+    EXPECT_EQ(modelDecisions[i].figure, script[i]) << i;
+    EXPECT_EQ(modelDecisions[i].index, i);
+    EXPECT_EQ(modelDecisions[i].firstFrame, 5 * i);
+  }
+  EXPECT_DOUBLE_EQ(modelDecisions[3].leftConfidence, 1.0);
 
   const std::vector<DanceDetection> detections = model->detections();
   ASSERT_EQ(detections.size(), 2u);
@@ -298,6 +341,9 @@ TEST_P(DanceModelThreads, ReportsEachCompletePerformanceThroughTheHierarchy) {
   EXPECT_EQ(d1.lastInterval, 16u);  // first interval of (to_hip, to_hip)
   EXPECT_EQ(d1.firstFrame, 10u);
   EXPECT_EQ(d1.lastFrame, 84u);
+  EXPECT_NEAR(d1.startTime, 1.0, 1e-12);
+  EXPECT_NEAR(d1.endTime, 8.4, 1e-12);
+  EXPECT_GT(d1.confidence, 0.9);
   EXPECT_EQ(detections[1].number, 2u);
   EXPECT_EQ(detections[1].firstInterval, 18u + 2u + 10u + 2u);
   EXPECT_EQ(detections[1].lastInterval, 18u + 2u + 10u + 16u);

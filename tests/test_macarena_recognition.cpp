@@ -233,18 +233,18 @@ TEST(SyntheticRecording, BadLabelsAndFramesAreParseErrors) {
 
 TEST(CommandLine, ParsesTheOptions) {
   const char* argv[] = {"prog",    "rec.csv",    "--threads", "2",      "--svg",
-                        "out.svg", "--interval", "10",        "--quiet"};
+                        "out.svg", "--interval", "0.25",      "--quiet"};
   const MacarenaOptions o = parseArguments(9, argv, "default.csv");
   EXPECT_EQ(o.recording, "rec.csv");
   EXPECT_EQ(o.threads, 2u);
   EXPECT_EQ(o.svgPath, "out.svg");
-  EXPECT_EQ(o.interval, 10u);
+  EXPECT_DOUBLE_EQ(o.interval, 0.25);
   EXPECT_FALSE(o.printTimeline);
   const char* none[] = {"prog"};
   const MacarenaOptions d = parseArguments(1, none, "default.csv");
   EXPECT_EQ(d.recording, "default.csv");
   EXPECT_EQ(d.threads, 1u);
-  EXPECT_EQ(d.interval, 15u);
+  EXPECT_DOUBLE_EQ(d.interval, 0.5);
   EXPECT_TRUE(d.svgPath.empty());
   const char* bad1[] = {"prog", "--threads", "0"};
   EXPECT_THROW(parseArguments(3, bad1, "d"), UsageError);

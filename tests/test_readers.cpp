@@ -8,13 +8,15 @@
 
 #include <gtest/gtest.h>
 
+#include <dirent.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
-#include <dirent.h>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -22,7 +24,6 @@
 #include <sstream>
 #include <streambuf>
 #include <string>
-#include <sys/stat.h>
 #include <vector>
 
 namespace HAMMER {
@@ -47,10 +48,10 @@ TEST(CsvSkeletonReader, ReadsNiteFixtureWithAliasesShuffledColumnsAndExtras) {
   ASSERT_EQ(reader.comments().size(), 2u);
   EXPECT_EQ(reader.comments()[0].substr(0, 21), "Synthetic recording w");
   EXPECT_EQ(reader.extraColumns(), (std::vector<std::string>{"left_pose", "note"}));
-  const std::vector<Joint> expectedJoints = {
-      Joint::Spine,         Joint::Head,       Joint::ShoulderCenter, Joint::LeftShoulder,
-      Joint::LeftElbow,     Joint::LeftHand,   Joint::RightShoulder,  Joint::RightElbow,
-      Joint::RightHand,     Joint::LeftHip,    Joint::RightHip};
+  const std::vector<Joint> expectedJoints = {Joint::Spine,         Joint::Head,       Joint::ShoulderCenter,
+                                             Joint::LeftShoulder,  Joint::LeftElbow,  Joint::LeftHand,
+                                             Joint::RightShoulder, Joint::RightElbow, Joint::RightHand,
+                                             Joint::LeftHip,       Joint::RightHip};
   EXPECT_EQ(reader.joints(), expectedJoints);
 
   Skeleton f;
@@ -262,10 +263,14 @@ enum class Format { Csv, Msrc12, Precog, Tagstream };
 
 const char* formatName(Format f) {
   switch (f) {
-    case Format::Csv: return "csv";
-    case Format::Msrc12: return "msrc12";
-    case Format::Precog: return "precog";
-    case Format::Tagstream: return "tagstream";
+    case Format::Csv:
+      return "csv";
+    case Format::Msrc12:
+      return "msrc12";
+    case Format::Precog:
+      return "precog";
+    case Format::Tagstream:
+      return "tagstream";
   }
   return "?";
 }
@@ -324,10 +329,8 @@ const std::vector<BadInput>& badInputs() {
       {"csv missing axis", Format::Csv, "time,head_x,head_y\n", 1, 13, "head_z"},
       {"csv empty column name", Format::Csv, "time,,head_x,head_y,head_z\n", 1, 6, "empty column"},
       {"csv no joints", Format::Csv, "time,note\n", 1, 1, "no joint"},
-      {"csv control char in header", Format::Csv, "time,head_x,head_y,head_z,no\x01te\n", 1, 29,
-       "control"},
-      {"csv NUL in header", Format::Csv, std::string("time,head_x\0,head_y,head_z\n", 27), 1, 12,
-       "control"},
+      {"csv control char in header", Format::Csv, "time,head_x,head_y,head_z,no\x01te\n", 1, 29, "control"},
+      {"csv NUL in header", Format::Csv, std::string("time,head_x\0,head_y,head_z\n", 27), 1, 12, "control"},
       // own CSV: rows
       {"csv truncated row", Format::Csv, kCsvHead + "0.0,1,2\n", 2, 8, "truncated"},
       {"csv too many fields", Format::Csv, kCsvHead + "0.0,1,2,3,a,b\n", 2, 13, "too many"},
@@ -348,19 +351,18 @@ const std::vector<BadInput>& badInputs() {
       {"csv partial joint", Format::Csv, kCsvHead + "0,1,,3,x\n", 2, 3, "some coordinates"},
       {"csv time backwards", Format::Csv, kCsvHead + "1,1,2,3,x\n0.5,1,2,3,x\n", 3, 1, "backwards"},
       {"csv NUL in extra", Format::Csv, kCsvHead + std::string("0,1,2,3,a\0b\n", 12), 2, 10, "control"},
-      {"csv NUL in number", Format::Csv, kCsvHead + std::string("0,1\0,2,3,x\n", 11), 2, 3,
-       "not a number"},
+      {"csv NUL in number", Format::Csv, kCsvHead + std::string("0,1\0,2,3,x\n", 11), 2, 3, "not a number"},
       {"csv empty row", Format::Csv, kCsvHead + "0,1,2,3,x\n\n1,1,2,3,x\n", 3, 1, "empty line"},
       {"csv binary garbage", Format::Csv, kCsvHead + "\x89PNG\r\n\x1a\n", 2, 1, "not a number"},
-      {"csv too much comment", Format::Csv, std::string(1100, '#') + "\n" + std::string(1 << 20, '#'),
-       2, 1, "comment lines"},
+      {"csv too much comment", Format::Csv, std::string(1100, '#') + "\n" + std::string(1 << 20, '#'), 2, 1,
+       "comment lines"},
       {"csv long line", Format::Csv, kCsvHead + "0,1,2,3," + kLong + "\n", 2, kMaxLineLength + 1,
        "longer than"},
       // MSRC-12
       {"msrc empty file", Format::Msrc12, "", 1, 1, "empty file"},
       {"msrc truncated line", Format::Msrc12, msrcLine(999, "", 71) + "\r\n", 1, 142, "truncated"},
-      {"msrc truncated last line", Format::Msrc12, msrcLine() + "\r\n" + msrcLine(999, "", 40), 2,
-       80, "truncated"},
+      {"msrc truncated last line", Format::Msrc12, msrcLine() + "\r\n" + msrcLine(999, "", 40), 2, 80,
+       "truncated"},
       {"msrc too many numbers", Format::Msrc12, msrcLine(999, "", 82) + "\r\n", 1, 163, "too many"},
       {"msrc not a number", Format::Msrc12, msrcLine(5, "abc") + "\r\n", 1, 11, "not a number"},
       {"msrc NaN", Format::Msrc12, msrcLine(2, "nan") + "\r\n", 1, 5, "finite"},
@@ -372,31 +374,28 @@ const std::vector<BadInput>& badInputs() {
       {"msrc plus sign", Format::Msrc12, msrcLine(9, "+1") + "\r\n", 1, 19, "number"},
       {"msrc hex", Format::Msrc12, msrcLine(10, "0x10") + "\r\n", 1, 21, "not a number"},
       {"msrc dangling exponent", Format::Msrc12, msrcLine(11, "1e") + "\r\n", 1, 23, "not a number"},
-      {"msrc NUL byte", Format::Msrc12, msrcLine(12, std::string("1\0", 2)) + "\r\n", 1, 25,
-       "not a number"},
+      {"msrc NUL byte", Format::Msrc12, msrcLine(12, std::string("1\0", 2)) + "\r\n", 1, 25, "not a number"},
       {"msrc binary garbage", Format::Msrc12, "\x89PNG\r\n\x1a\n\0\0", 1, 1, "time stamp"},
       {"msrc tab separator", Format::Msrc12, "0\t" + msrcLine().substr(2) + "\r\n", 1, 1, "time stamp"},
       {"msrc negative time", Format::Msrc12, msrcLine(0, "-5") + "\r\n", 1, 1, "negative"},
       {"msrc fractional time", Format::Msrc12, msrcLine(0, "0.5") + "\r\n", 1, 1, "time stamp"},
       {"msrc time overflow", Format::Msrc12, msrcLine(0, "99999999999999999999") + "\r\n", 1, 1,
        "out of range"},
-      {"msrc time backwards", Format::Msrc12, msrcLine(0, "10") + "\r\n" + msrcLine(0, "5") + "\r\n",
-       2, 1, "backwards"},
-      {"msrc empty line", Format::Msrc12, msrcLine() + "\r\n\r\n" + msrcLine() + "\r\n", 2, 1,
-       "empty line"},
+      {"msrc time backwards", Format::Msrc12, msrcLine(0, "10") + "\r\n" + msrcLine(0, "5") + "\r\n", 2, 1,
+       "backwards"},
+      {"msrc empty line", Format::Msrc12, msrcLine() + "\r\n\r\n" + msrcLine() + "\r\n", 2, 1, "empty line"},
       {"msrc lone CR", Format::Msrc12, msrcLine(1, "1\r1") + "\r\n", 1, 3, "not a number"},
       {"msrc long line", Format::Msrc12, "0 " + kLong + "\r\n", 1, kMaxLineLength + 1, "longer than"},
-      {"msrc long line without newline", Format::Msrc12, msrcLine() + "\n0 " + kLong, 2,
-       kMaxLineLength + 1, "longer than"},
+      {"msrc long line without newline", Format::Msrc12, msrcLine() + "\n0 " + kLong, 2, kMaxLineLength + 1,
+       "longer than"},
       // PRECOG
       {"precog empty file", Format::Precog, "", 1, 1, "empty file"},
-      {"precog wrong joint name", Format::Precog,
-       "HipCenter; Spline; ShoulderCenter\n", 1, 12, "Spine"},
+      {"precog wrong joint name", Format::Precog, "HipCenter; Spline; ShoulderCenter\n", 1, 12, "Spine"},
       {"precog truncated header", Format::Precog, "HipCenter; Spine", 1, 17, "truncated header"},
       {"precog header extra text", Format::Precog, std::string(kPrecogHeader) + "; Label\n", 1, 219,
        "after the 20"},
-      {"precog 19 joints", Format::Precog,
-       std::string(kPrecogHeader) + "\n" + precogRow().substr(6) + "\n", 2, 116, "truncated"},
+      {"precog 19 joints", Format::Precog, std::string(kPrecogHeader) + "\n" + precogRow().substr(6) + "\n",
+       2, 116, "truncated"},
       {"precog missing label", Format::Precog,
        std::string(kPrecogHeader) + "\n" + precogRow(999, "", "") + "\n", 2, 121, "action label"},
       {"precog unknown label", Format::Precog,
@@ -405,22 +404,22 @@ const std::vector<BadInput>& badInputs() {
        std::string(kPrecogHeader) + "\n" + precogRow(999, "", "-1") + "\n", 2, 121, "unknown action"},
       {"precog fractional label", Format::Precog,
        std::string(kPrecogHeader) + "\n" + precogRow(999, "", "1.5") + "\n", 2, 121, "not an integer"},
-      {"precog two numbers", Format::Precog,
-       std::string(kPrecogHeader) + "\n" + precogRow(3, "1 1") + "\n", 2, 22, "2 numbers"},
+      {"precog two numbers", Format::Precog, std::string(kPrecogHeader) + "\n" + precogRow(3, "1 1") + "\n",
+       2, 22, "2 numbers"},
       {"precog four numbers", Format::Precog,
        std::string(kPrecogHeader) + "\n" + precogRow(3, "1 1 1 1") + "\n", 2, 25, "more than 3"},
-      {"precog NaN", Format::Precog,
-       std::string(kPrecogHeader) + "\n" + precogRow(5, "nan 1 1") + "\n", 2, 31, "finite"},
-      {"precog huge", Format::Precog,
-       std::string(kPrecogHeader) + "\n" + precogRow(6, "1 -3e9 1") + "\n", 2, 39, "out of range"},
-      {"precog too many fields", Format::Precog,
-       std::string(kPrecogHeader) + "\n" + precogRow() + ";5\n", 2, 122, "too many"},
+      {"precog NaN", Format::Precog, std::string(kPrecogHeader) + "\n" + precogRow(5, "nan 1 1") + "\n", 2,
+       31, "finite"},
+      {"precog huge", Format::Precog, std::string(kPrecogHeader) + "\n" + precogRow(6, "1 -3e9 1") + "\n", 2,
+       39, "out of range"},
+      {"precog too many fields", Format::Precog, std::string(kPrecogHeader) + "\n" + precogRow() + ";5\n", 2,
+       122, "too many"},
       {"precog NUL", Format::Precog,
        std::string(kPrecogHeader) + "\n" + precogRow(1, std::string("1 \0 1", 5)) + "\n", 2, 9,
        "not a number"},
       {"precog second row bad", Format::Precog,
-       std::string(kPrecogHeader) + "\r\n" + precogRow() + "\r\n" + precogRow(0, "x 1 1") + "\r\n", 3,
-       1, "not a number"},
+       std::string(kPrecogHeader) + "\r\n" + precogRow() + "\r\n" + precogRow(0, "x 1 1") + "\r\n", 3, 1,
+       "not a number"},
       // MSRC-12 tagstream
       {"tag empty file", Format::Tagstream, "", 1, 1, "empty file"},
       {"tag bad header", Format::Tagstream, "XQPCTick,Tag\r\n", 1, 1, "header"},
@@ -432,8 +431,7 @@ const std::vector<BadInput>& badInputs() {
       {"tag tick too large", Format::Tagstream, kTagHead + "18446744073709551615;G2  Duck\r\n", 2, 1,
        "too large"},
       {"tag missing semicolon", Format::Tagstream, kTagHead + "123 G2  Duck\r\n", 2, 4, "';'"},
-      {"tag unsorted", Format::Tagstream, kTagHead + "200;G2  Duck\r\n100;G2  Duck\r\n", 3, 1,
-       "not sorted"},
+      {"tag unsorted", Format::Tagstream, kTagHead + "200;G2  Duck\r\n100;G2  Duck\r\n", 3, 1, "not sorted"},
       {"tag unknown number", Format::Tagstream, kTagHead + "123;G13 Kick\r\n", 2, 6, "gesture number"},
       {"tag zero number", Format::Tagstream, kTagHead + "123;G0 Kick\r\n", 2, 6, "gesture number"},
       {"tag unknown name", Format::Tagstream, kTagHead + "123;G2  Dance\r\n", 2, 9, "unknown gesture name"},
@@ -442,8 +440,7 @@ const std::vector<BadInput>& badInputs() {
       {"tag no G", Format::Tagstream, kTagHead + "123;Kick\r\n", 2, 5, "G<n>"},
       {"tag no name", Format::Tagstream, kTagHead + "123;G2\r\n", 2, 7, "space"},
       {"tag empty line", Format::Tagstream, kTagHead + "\r\n123;G2  Duck\r\n", 2, 1, "empty line"},
-      {"tag NUL", Format::Tagstream, kTagHead + std::string("12\0003;G2  Duck\r\n", 15), 2, 1,
-       "integer"},
+      {"tag NUL", Format::Tagstream, kTagHead + std::string("12\0003;G2  Duck\r\n", 15), 2, 1, "integer"},
       {"tag long line", Format::Tagstream, kTagHead + kLong, 2, kMaxLineLength + 1, "longer than"},
   };
   return rows;
@@ -594,6 +591,133 @@ TEST(OpenRecording, UnknownFormatIsAParseError) {
   EXPECT_THROW(openRecording(kDataDir + "missing.csv"), ParseError);
 }
 
+// A stream buffer that hands out at most one byte per read and reports
+// nothing available in advance, like a slow pipe: the readers must not
+// depend on seeking, on the stream's size or on getting whole buffers.
+class TrickleBuf : public std::streambuf {
+ public:
+  explicit TrickleBuf(std::string text) : text_(std::move(text)) {}
+
+ protected:
+  int_type underflow() override {
+    if (pos_ >= text_.size()) return traits_type::eof();
+    c_ = text_[pos_++];
+    setg(&c_, &c_, &c_ + 1);
+    return traits_type::to_int_type(c_);
+  }
+
+ private:
+  std::string text_;
+  std::size_t pos_ = 0;
+  char c_ = 0;
+};
+
+TEST(OpenRecording, SniffsAStreamWithoutRereadingIt) {
+  std::ifstream file(kDataDir + "nite_session.csv", std::ios::binary);
+  std::stringstream whole;
+  whole << file.rdbuf();
+  TrickleBuf buffer(whole.str());
+  std::istream in(&buffer);
+  std::unique_ptr<SkeletonReader> r = openRecording(in, "trickle");
+  auto* csv = dynamic_cast<CsvSkeletonReader*>(r.get());
+  ASSERT_NE(csv, nullptr);
+  EXPECT_EQ(csv->comments().size(), 2u);  // the comments sniffed past are still there
+  CsvSkeletonReader reference(kDataDir + "nite_session.csv");
+  const std::vector<Skeleton> expected = readAll(reference);
+  const std::vector<Skeleton> got = readAll(*r);
+  ASSERT_EQ(got.size(), expected.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].time, expected[i].time);
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      EXPECT_EQ(got[i].joints[j].tracked, expected[i].joints[j].tracked);
+      EXPECT_EQ(got[i].joints[j].position, expected[i].joints[j].position);
+    }
+  }
+  EXPECT_EQ(r->path(), "trickle");
+}
+
+TEST(OpenRecording, PipeGivesUpEachLineAsItArrives) {
+  // The writer keeps the pipe open: a reader that waited for a full buffer
+  // or for the end would block here for ever.
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const std::string head = "time,body,head_x,head_y,head_z\n0.0,3,0.1,0.2,0.3\n";
+  ASSERT_EQ(::write(fds[1], head.data(), head.size()), static_cast<ssize_t>(head.size()));
+  std::unique_ptr<SkeletonReader> r = openRecording("/dev/fd/" + std::to_string(fds[0]));
+  Skeleton f;
+  ASSERT_TRUE(r->next(f));
+  EXPECT_EQ(f.body, 3);
+  const std::string more = "0.5,4,1,2,3\n";
+  ASSERT_EQ(::write(fds[1], more.data(), more.size()), static_cast<ssize_t>(more.size()));
+  ASSERT_TRUE(r->next(f));
+  EXPECT_EQ(f.body, 4);
+  EXPECT_DOUBLE_EQ(f.time, 0.5);
+  ::close(fds[1]);
+  EXPECT_FALSE(r->next(f));
+  ::close(fds[0]);
+}
+
+TEST(CsvSkeletonReader, BodyColumnIsOptionalAndLetsBodiesInterleave) {
+  std::istringstream in(
+      "head_x,head_y,head_z,body,time\n"
+      "0,1,2,7,1.0\n"
+      "0,1,2,-2,0.5\n"  // another body, earlier: allowed with a body column
+      "0,1,2,7,1.5\n");
+  CsvSkeletonReader reader(in, "bodies");
+  EXPECT_TRUE(reader.hasBodyColumn());
+  EXPECT_TRUE(reader.extraColumns().empty());
+  const std::vector<Skeleton> frames = readAll(reader);
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(frames[0].body, 7);
+  EXPECT_EQ(frames[1].body, -2);
+  EXPECT_DOUBLE_EQ(frames[1].time, 0.5);
+
+  std::istringstream old("time,head_x,head_y,head_z\n0,0,1,2\n");
+  CsvSkeletonReader oldReader(old, "old");
+  EXPECT_FALSE(oldReader.hasBodyColumn());
+  const std::vector<Skeleton> oldFrames = readAll(oldReader);
+  ASSERT_EQ(oldFrames.size(), 1u);
+  EXPECT_EQ(oldFrames[0].body, 0);
+
+  const char* bad[] = {
+      "time,body,head_x,head_y,head_z\n0,x,1,2,3\n", "time,body,head_x,head_y,head_z\n0,,1,2,3\n",
+      "time,body,head_x,head_y,head_z\n0,1.5,1,2,3\n", "time,body,body,head_x,head_y,head_z\n"};
+  for (const char* text : bad) {
+    std::istringstream b(text);
+    try {
+      CsvSkeletonReader r(b, "bad");
+      readAll(r);
+      ADD_FAILURE() << text;
+    } catch (const ParseError& e) {
+      EXPECT_GE(e.column(), 3u) << text;
+    }
+  }
+}
+
+TEST(CsvSkeletonReader, GoesOnAfterAMalformedRow) {
+  std::istringstream in(
+      "time,head_x,head_y,head_z\n"
+      "0.0,0,1,2\n"
+      "0.1,0,oops,2\n"
+      "0.2,0,1,2\n"
+      "0.3,0,1\n"
+      "0.4,0,1,2\n");
+  CsvSkeletonReader reader(in, "stream");
+  std::vector<double> times;
+  std::vector<std::size_t> badLines;
+  Skeleton f;
+  for (;;) {
+    try {
+      if (!reader.next(f)) break;
+      times.push_back(f.time);
+    } catch (const ParseError& e) {
+      badLines.push_back(e.line());
+    }
+  }
+  EXPECT_EQ(times, (std::vector<double>{0.0, 0.2, 0.4}));
+  EXPECT_EQ(badLines, (std::vector<std::size_t>{3, 5}));
+}
+
 // ------------------------------------------------------------------ real data sets
 
 std::vector<std::string> filesWithSuffix(const std::string& dir, const std::string& suffix) {
@@ -638,8 +762,8 @@ TEST(SharedData, Msrc12FramesTagsAndSides) {
       // Angles lie in [0, pi]; a frame lacking the joints they need throws.
       try {
         const ArmAngles a = computeArmAngles(f);
-        for (double v : {a.leftArmShoulder, a.leftArmHip, a.leftElbow, a.rightArmShoulder,
-                         a.rightArmHip, a.rightElbow}) {
+        for (double v : {a.leftArmShoulder, a.leftArmHip, a.leftElbow, a.rightArmShoulder, a.rightArmHip,
+                         a.rightElbow}) {
           EXPECT_GE(v, 0.0);
           EXPECT_LE(v, kPi);
         }
@@ -659,8 +783,8 @@ TEST(SharedData, Msrc12FramesTagsAndSides) {
     const std::vector<Tag> tags = readTagstream(tagPath);
     EXPECT_GE(tags.size(), 5u);
     for (const Tag& t : tags) {
-      EXPECT_TRUE(t.gesture == 1 || t.gesture == 4 || t.gesture == 6 || t.gesture == 8 ||
-                  t.gesture == 9 || t.gesture == 10);
+      EXPECT_TRUE(t.gesture == 1 || t.gesture == 4 || t.gesture == 6 || t.gesture == 8 || t.gesture == 9 ||
+                  t.gesture == 10);
       // Action points fall inside the recording.
       EXPECT_LE(t.timeUs, reader.lastTimeUs());
     }
@@ -782,11 +906,12 @@ TEST(SharedData, DISABLED_Msrc12Throughput) {
   // Wall time shows what a caller waits; CPU time leaves out the time other
   // processes on a loaded machine take from this one.
   const double mb = static_cast<double>(bytes) / 1e6;
-  std::printf("MSRC-12 read + arm angles, %zu file(s), %.2f MB, %zu frames, best of 7 passes:\n"
-              "  wall %.4f s = %.1f MB/s, %.0f frames/s\n"
-              "  cpu  %.4f s = %.1f MB/s, %.0f frames/s (checksum %.3f)\n",
-              inputs.size(), mb, frames, best, mb / best, static_cast<double>(frames) / best, bestCpu,
-              mb / bestCpu, static_cast<double>(frames) / bestCpu, checksum);
+  std::printf(
+      "MSRC-12 read + arm angles, %zu file(s), %.2f MB, %zu frames, best of 7 passes:\n"
+      "  wall %.4f s = %.1f MB/s, %.0f frames/s\n"
+      "  cpu  %.4f s = %.1f MB/s, %.0f frames/s (checksum %.3f)\n",
+      inputs.size(), mb, frames, best, mb / best, static_cast<double>(frames) / best, bestCpu, mb / bestCpu,
+      static_cast<double>(frames) / bestCpu, checksum);
   EXPECT_GT(frames, 0u);
 }
 

@@ -8,8 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -50,8 +50,7 @@ std::vector<Skeleton> syntheticFrames(std::size_t n, const std::vector<Joint>& j
   return frames;
 }
 
-void expectSameWithinPrintedPrecision(const std::vector<Skeleton>& written,
-                                      const std::vector<Skeleton>& read,
+void expectSameWithinPrintedPrecision(const std::vector<Skeleton>& written, const std::vector<Skeleton>& read,
                                       const std::vector<Joint>& joints) {
   ASSERT_EQ(read.size(), written.size());
   const double tol = 0.5e-6 + 1e-12;  // %.6f rounds to the nearest µs / µm
@@ -180,10 +179,10 @@ TEST(CsvSkeletonWriter, RejectsBadRows) {
   Skeleton s;
   s.time = 1;
   s.set(Joint::Head, Vector3(0, 0, 2));
-  EXPECT_THROW(w.write(s), UsageError);                  // missing extra value
-  EXPECT_THROW(w.write(s, {"a", "b"}), UsageError);      // one too many
-  EXPECT_THROW(w.write(s, {"a,b"}), UsageError);         // separator in a value
-  EXPECT_THROW(w.write(s, {"a\nb"}), UsageError);        // line break in a value
+  EXPECT_THROW(w.write(s), UsageError);              // missing extra value
+  EXPECT_THROW(w.write(s, {"a", "b"}), UsageError);  // one too many
+  EXPECT_THROW(w.write(s, {"a,b"}), UsageError);     // separator in a value
+  EXPECT_THROW(w.write(s, {"a\nb"}), UsageError);    // line break in a value
   Skeleton bad = s;
   bad.time = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(w.write(bad, {"x"}), UsageError);
@@ -202,6 +201,34 @@ TEST(CsvSkeletonWriter, RejectsBadRows) {
   s[Joint::Head].position = Vector3(std::nan(""), 0, 0);
   EXPECT_NO_THROW(w.write(s, {"ok"}));
   EXPECT_EQ(w.rows(), 2u);
+}
+
+TEST(CsvSkeletonWriter, BodyColumnRoundTripsAndAllowsInterleavedTimes) {
+  std::stringstream out;
+  {
+    CsvSkeletonWriter writer(out, {Joint::Head}, {"note"}, {"synthetic"}, true);
+    Skeleton a;
+    a.time = 1.0;
+    a.body = 12;
+    a.set(Joint::Head, Vector3(0, 1, 2));
+    writer.write(a, {"x"});
+    Skeleton b = a;
+    b.time = 0.5;  // another body, earlier
+    b.body = 3;
+    writer.write(b, {"y"});
+  }
+  EXPECT_EQ(out.str(),
+            "# synthetic\ntime,body,head_x,head_y,head_z,note\n"
+            "1.000000,12,0.000000,1.000000,2.000000,x\n"
+            "0.500000,3,0.000000,1.000000,2.000000,y\n");
+  CsvSkeletonReader reader(out, "round trip");
+  Skeleton f;
+  ASSERT_TRUE(reader.next(f));
+  EXPECT_EQ(f.body, 12);
+  ASSERT_TRUE(reader.next(f));
+  EXPECT_EQ(f.body, 3);
+  std::stringstream sink;
+  EXPECT_THROW(CsvSkeletonWriter(sink, {Joint::Head}, {"body"}), UsageError);
 }
 
 }  // namespace

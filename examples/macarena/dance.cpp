@@ -2,6 +2,9 @@
 
 #include <boost/make_shared.hpp>
 
+#include <cmath>
+#include <string>
+
 #include <hammer/errors.hpp>
 
 namespace HAMMER {
@@ -27,19 +30,59 @@ Pose bestPose(const ConfidenceMap& confidences, Arm arm) {
   return best;
 }
 
-IntervalDecider::IntervalDecider(std::size_t interval) : interval_(interval) {
-  if (interval == 0) throw UsageError("the decision interval must be at least one frame");
+IntervalClock::IntervalClock(double seconds) : seconds_(seconds) {
+  if (!(seconds > 0) || !std::isfinite(seconds)) {
+    throw UsageError("the decision interval must be a positive number of seconds");
+  }
 }
 
-bool IntervalDecider::add(const ConfidenceMap& confidences, IntervalDecision& decision) {
+bool IntervalClock::add(double time) {
+  if (!std::isfinite(time)) throw UsageError("frame time is not a finite number");
+  if (frames_ == 0) origin_ = time;
+  if (frames_ > 0 && time < lastTime_) {
+    throw UsageError("frame time goes backwards: " + std::to_string(time) + " s after " +
+                     std::to_string(lastTime_) + " s");
+  }
+  // The 1e-9 absorbs the rounding of times printed to the microsecond:
+  // a frame stamped exactly on a boundary opens the next interval.
+  const std::size_t index = static_cast<std::size_t>(std::floor((time - origin_) / seconds_ + 1e-9));
+  bool closes = false;
+  if (openFrames_ == 0 || index != open_.index) {
+    closes = openFrames_ > 0;
+    if (closes) closed_ = open_;
+    open_ = IntervalDecision();
+    open_.index = index;
+    open_.firstFrame = frames_;
+    open_.startTime = time;
+    openFrames_ = 0;
+  }
+  open_.lastFrame = frames_;
+  open_.endTime = time;
+  lastTime_ = time;
+  ++openFrames_;
   ++frames_;
-  if (frames_ % interval_ != 0) return false;
-  decision.index = frames_ / interval_ - 1;
-  decision.firstFrame = frames_ - interval_;
-  decision.lastFrame = frames_ - 1;
-  decision.figure.left = bestPose(confidences, Arm::Left);
-  decision.figure.right = bestPose(confidences, Arm::Right);
+  return closes;
+}
+
+bool IntervalClock::finish() {
+  const std::size_t n = openFrames_;
+  openFrames_ = 0;
+  if (n < 2) return false;
+  const double period = (open_.endTime - open_.startTime) / static_cast<double>(n - 1);
+  const double end = origin_ + static_cast<double>(open_.index + 1) * seconds_;
+  if (open_.endTime + period < end - 1e-9) return false;
+  closed_ = open_;
   return true;
+}
+
+IntervalDecision decideInterval(const IntervalDecision& interval, const ConfidenceMap& confidences) {
+  IntervalDecision d = interval;
+  d.figure.left = bestPose(confidences, Arm::Left);
+  d.figure.right = bestPose(confidences, Arm::Right);
+  const double frames = static_cast<double>(d.lastFrame + 1 - d.firstFrame);
+  d.leftConfidence = confidences.find(pairName(Arm::Left, d.figure.left))->second / frames;
+  d.rightConfidence = confidences.find(pairName(Arm::Right, d.figure.right))->second / frames;
+  return d;
 }
 
 MacarenaFsm::MacarenaFsm(const FsmOptions& options) : options_(options) {}
@@ -90,13 +133,21 @@ bool MacarenaFsm::feed(const Figure& figure) {
 
 namespace {
 
-// The dance pair predicts nothing: its confidence is not used.
+// The dance pair predicts nothing: its confidence is not used. The Core
+// asks every prediction for the pair's subscribed aspects, so it carries a
+// time of 0.
 class EmptyForwardModel : public ForwardModel {
  public:
-  EmptyForwardModel() : ForwardModel("macarena_dance_forward"), empty_(State::make()) {}
+  EmptyForwardModel() : ForwardModel("macarena_dance_forward"), empty_(makePrediction()) {}
 
  protected:
   State::KPtr execute(const Signals::KPtr& /*signals*/) override { return empty_; }
+
+  static State::KPtr makePrediction() {
+    State::Ptr state = State::make();
+    state->put<double>(kTimeAspect, 0.0);
+    return state;
+  }
 
  private:
   State::KPtr empty_;
@@ -107,9 +158,10 @@ double noConfidence(const std::string&, const State&, const State&) { return 0.0
 }  // namespace
 
 DanceModel::DanceModel(const DanceOptions& options)
-    : InverseModel(pairName(), StringVector(), allPairNames()),
+    : InverseModel(pairName(), StringVector{kTimeAspect}, allPairNames()),
       options_(options),
-      decider_(options.interval),
+      timeKey_(kTimeAspect),
+      clock_(options.interval),
       fsm_(options.fsm),
       empty_(Signals::make()) {}
 
@@ -126,51 +178,86 @@ void DanceModel::setHandler(const Handler& handler) {
   handler_ = handler;
 }
 
+void DanceModel::setDecisionHandler(const DecisionHandler& handler) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  decisionHandler_ = handler;
+}
+
 std::vector<DanceDetection> DanceModel::detections() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return detections_;
+  return std::vector<DanceDetection>(detections_.begin(), detections_.end());
 }
 
 std::size_t DanceModel::detectionCount() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return detections_.size();
+  return detected_;
 }
 
 std::vector<IntervalDecision> DanceModel::decisions() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return decisions_;
+  return std::vector<IntervalDecision>(decisions_.begin(), decisions_.end());
 }
 
-Signals::KPtr DanceModel::execute(const State::KPtr& /*current*/, const State::KPtr& /*target*/,
+Signals::KPtr DanceModel::execute(const State::KPtr& current, const State::KPtr& /*target*/,
                                   const ConfidenceMap& dependencies) {
-  IntervalDecision decision;
-  if (!decider_.add(dependencies, decision)) return empty_;
+  if (!clock_.add(current->get<double>(timeKey_))) {
+    // Copy-assigning a map with the same keys reuses its nodes: no allocation per frame.
+    previous_ = dependencies;
+    return empty_;
+  }
+  // This frame opens a new interval: the previous one is judged on the
+  // confidences as they stood after its last frame, i.e. before the reset
+  // that preceded this step.
+  decide(clock_.closed());
+  previous_ = dependencies;
+  return empty_;
+}
 
+void DanceModel::finish() {
+  if (clock_.finish()) decide(clock_.closed());
+}
+
+void DanceModel::decide(const IntervalDecision& interval) {
+  const IntervalDecision decision = decideInterval(interval, previous_);
   const int before = fsm_.state();
   const bool complete = fsm_.feed(decision.figure);
   if (fsm_.state() == 1 && before != 1) {
-    startInterval_ = decision.index;
-    startFrame_ = decision.firstFrame;
+    start_ = decision;
+    confidenceSum_ = 0;
+    confidenceCount_ = 0;
   }
+  confidenceSum_ += 0.5 * (decision.leftConfidence + decision.rightConfidence);
+  ++confidenceCount_;
 
   Handler handler;
+  DecisionHandler decisionHandler;
   DanceDetection detection;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    decisions_.push_back(decision);
+    decisionHandler = decisionHandler_;
+    if (options_.history > 0) {
+      decisions_.push_back(decision);
+      if (decisions_.size() > options_.history) decisions_.pop_front();
+    }
     if (complete) {
-      detection.number = detections_.size() + 1;
-      detection.firstInterval = startInterval_;
+      detection.number = ++detected_;
+      detection.firstInterval = start_.index;
       detection.lastInterval = decision.index;
-      detection.firstFrame = startFrame_;
+      detection.firstFrame = start_.firstFrame;
       detection.lastFrame = decision.lastFrame;
-      detections_.push_back(detection);
+      detection.startTime = start_.startTime;
+      detection.endTime = decision.endTime;
+      detection.confidence = confidenceSum_ / static_cast<double>(confidenceCount_);
+      if (options_.history > 0) {
+        detections_.push_back(detection);
+        if (detections_.size() > options_.history) detections_.pop_front();
+      }
       handler = handler_;
     }
   }
   // Outside the lock, so that a handler may call detections().
+  if (decisionHandler) decisionHandler(decision);
   if (complete && handler) handler(detection);
-  return empty_;
 }
 
 }  // namespace macarena

@@ -16,11 +16,13 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <mutex>
 #include <string>
 #include <vector>
 
+#include <hammer/aspect_key.hpp>
 #include <hammer/confidence.hpp>
 #include <hammer/core.hpp>
 #include <hammer/forward_model.hpp>
@@ -38,43 +40,89 @@ namespace macarena {
  */
 Pose bestPose(const ConfidenceMap& confidences, Arm arm);
 
+/** Name of the aspect holding a frame's timestamp (seconds, double) in the States of the example. */
+constexpr const char* kTimeAspect = "time";
+
 /** The decision of one interval. */
 struct IntervalDecision {
-  std::size_t index = 0;                        ///< 0-based interval number
-  std::size_t firstFrame = 0;                   ///< 0-based index of the interval's first frame
-  std::size_t lastFrame = 0;                    ///< index of its last frame (inclusive)
+  std::size_t index = 0;                        ///< interval number since the first frame (gaps skip numbers)
+  std::size_t firstFrame = 0;                   ///< 0-based step count of the interval's first frame
+  std::size_t lastFrame = 0;                    ///< step count of its last frame (inclusive)
+  double startTime = 0;                         ///< timestamp of its first frame (s)
+  double endTime = 0;                           ///< timestamp of its last frame (s)
   Figure figure{Pose::Resting, Pose::Resting};  ///< the pose chosen for each arm
+  /**
+   * Per arm, the winning pair's confidence over the interval divided by the
+   * interval's frames: the mean increment per frame, in [0, 1] with the
+   * Macarena confidence function.
+   */
+  double leftConfidence = 0;
+  double rightConfidence = 0;
 };
 
 /**
- * The paper's decision rule: every @p interval frames take the
- * highest-confidence pair of each arm as the user's pose; the caller then
- * resets every confidence (Core::resetConfidences()), so that each interval
- * is judged on its own frames.
+ * The clock of the paper's decision rule, on the frames' timestamps: the
+ * time from the first frame is cut into intervals of @p seconds (the
+ * paper's 15 frames at 30 Hz = 0.5 s), interval k holding the frames with
+ * k·T <= t − t0 < (k+1)·T. An interval is complete when the first frame of
+ * a later one arrives; it is decided then, on the confidences as after its
+ * last frame, which are then reset, so that each interval is judged on its
+ * own frames.
  *
- * Thread safety: none; one decider per thread of use.
+ * Because intervals are cut on time, a dropped frame only removes one
+ * frame's evidence from its interval and never shifts the later decisions;
+ * an interval without any frame (a gap) has no decision.
+ *
+ * Thread safety: none; one clock per thread of use.
  */
-class IntervalDecider {
+class IntervalClock {
  public:
-  /** @throws UsageError if @p interval is 0 */
-  explicit IntervalDecider(std::size_t interval = 15);
+  /** @throws UsageError if @p seconds is not a positive finite number */
+  explicit IntervalClock(double seconds = 0.5);
 
   /**
-   * Counts one frame whose confidences (as after the frame's step) are
-   * @p confidences. On the last frame of an interval, fills @p decision and
-   * returns true.
-   * @throws UsageError as bestPose()
+   * Counts a frame of timestamp @p time (not earlier than the previous
+   * frame's). Returns true if it is the first frame of a new interval and
+   * the previous interval holds frames: that interval is then complete, and
+   * closed() describes it until the next call.
+   * @throws UsageError if @p time is earlier than the previous frame's or not finite
    */
-  bool add(const ConfidenceMap& confidences, IntervalDecision& decision);
+  bool add(double time);
 
-  std::size_t interval() const { return interval_; }
+  /**
+   * The stream has ended (or the body left): returns true if the open
+   * interval is complete all the same, i.e. if a next frame one frame
+   * period after its last (the period measured over the interval's own
+   * frames) would have opened the next interval. closed() then describes
+   * it. Either way the open interval is emptied; add() may go on.
+   */
+  bool finish();
+
+  /** The interval completed by the last add() or finish() that returned true. */
+  const IntervalDecision& closed() const { return closed_; }
+  /** Frames counted in the interval still open (not decided yet). */
+  std::size_t openFrames() const { return openFrames_; }
   /** Frames counted so far. */
   std::size_t frames() const { return frames_; }
+  double seconds() const { return seconds_; }
 
  private:
-  std::size_t interval_;
+  double seconds_;
+  double origin_ = 0;
+  double lastTime_ = 0;
   std::size_t frames_ = 0;
+  std::size_t openFrames_ = 0;
+  IntervalDecision open_;    // index, frames and times of the open interval
+  IntervalDecision closed_;  // the interval the last true add() completed
 };
+
+/**
+ * The decision of interval @p interval (index, frames and times set) from
+ * the confidences as after its last frame: the most confident pair of
+ * each arm (bestPose()), and their per-frame confidences.
+ * @throws UsageError as bestPose()
+ */
+IntervalDecision decideInterval(const IntervalDecision& interval, const ConfidenceMap& confidences);
 
 /** Settings of MacarenaFsm. */
 struct FsmOptions {
@@ -131,19 +179,32 @@ struct DanceDetection {
   std::size_t lastInterval = 0;   ///< interval whose decision completed it
   std::size_t firstFrame = 0;     ///< first frame of firstInterval (0-based step count)
   std::size_t lastFrame = 0;      ///< last frame of lastInterval
+  double startTime = 0;           ///< timestamp of firstFrame (s)
+  double endTime = 0;             ///< timestamp of lastFrame (s)
+  /** Mean of the decisions' confidences (both arms) over the performance's intervals. */
+  double confidence = 0;
 };
 
 /** Settings of the dance model. */
 struct DanceOptions {
-  std::size_t interval = 15;  ///< frames per decision, as IntervalDecider
+  double interval = 0.5;  ///< seconds per decision, as IntervalClock
   FsmOptions fsm;
+  /**
+   * Decisions and detections kept for decisions() and detections(); older
+   * ones are forgotten, so that a model running for hours holds bounded
+   * memory (the handlers see every one).
+   */
+  std::size_t history = std::size_t(-1);
 };
 
 /**
  * The high-level inverse model of the dance: it depends on the ten pose
  * pairs (allPairNames()), applies the interval rule to their confidences and
- * runs MacarenaFsm on the decisions. It counts its own steps, so it expects
- * the confidences to be reset after every decision, as runMacarena() does.
+ * runs MacarenaFsm on the decisions. It subscribes to the frame timestamp
+ * (kTimeAspect) and keeps its own IntervalClock: at the first frame of a new
+ * interval it decides the previous one on the confidences of the previous
+ * step, as they were before the reset. It expects the confidences to be
+ * reset before every step that opens an interval, as MacarenaRecogniser does.
  *
  * It subscribes to no aspect and returns empty Signals; DanceModel::make
  * gives it a trivial forward model (an empty prediction, so the Macarena
@@ -157,11 +218,12 @@ class DanceModel : public InverseModel {
  public:
   typedef boost::shared_ptr<DanceModel> Ptr;
   typedef std::function<void(const DanceDetection&)> Handler;
+  typedef std::function<void(const IntervalDecision&)> DecisionHandler;
 
   /** Name of the dance pair. */
   static const char* pairName() { return "macarena_dance"; }
 
-  /** @throws UsageError if options.interval is 0 */
+  /** @throws UsageError if options.interval is not a positive number of seconds */
   explicit DanceModel(const DanceOptions& options = DanceOptions());
 
   /** Registers a new dance model and its trivial forward model with @p core. */
@@ -169,11 +231,22 @@ class DanceModel : public InverseModel {
 
   /** Called (on a Core thread) for every detection. Set it before the first step. */
   void setHandler(const Handler& handler);
+  /** Called (on a Core thread) for every decision, before the detection it completes. */
+  void setDecisionHandler(const DecisionHandler& handler);
 
-  /** Every detection so far. */
+  /**
+   * The stream has ended: decides the open interval if it is complete
+   * (IntervalClock::finish()), on the confidences of the last step. Call it
+   * while the Core is idle, on the thread that steps it; the handlers run
+   * on that thread.
+   */
+  void finish();
+
+  /** The detections so far (the last DanceOptions::history of them). */
   std::vector<DanceDetection> detections() const;
+  /** Every detection so far, forgotten or not. */
   std::size_t detectionCount() const;
-  /** Every interval decision the model took, in order. */
+  /** The interval decisions the model took, in order (the last DanceOptions::history). */
   std::vector<IntervalDecision> decisions() const;
 
  protected:
@@ -181,16 +254,23 @@ class DanceModel : public InverseModel {
                         const ConfidenceMap& dependencies) override;
 
  private:
+  void decide(const IntervalDecision& interval);
+
   DanceOptions options_;
-  IntervalDecider decider_;
+  AspectKey timeKey_;
+  IntervalClock clock_;
   MacarenaFsm fsm_;
-  std::size_t startInterval_ = 0;
-  std::size_t startFrame_ = 0;
+  ConfidenceMap previous_;    // the dependencies of the previous step
+  IntervalDecision start_;    // the decision that started the current performance
+  double confidenceSum_ = 0;  // of the decisions since start_
+  std::size_t confidenceCount_ = 0;
   Signals::KPtr empty_;
   Handler handler_;
-  mutable std::mutex mutex_;  // guards detections_ and decisions_
-  std::vector<DanceDetection> detections_;
-  std::vector<IntervalDecision> decisions_;
+  DecisionHandler decisionHandler_;
+  mutable std::mutex mutex_;  // guards detections_, decisions_, detected_ and the handlers
+  std::deque<DanceDetection> detections_;
+  std::deque<IntervalDecision> decisions_;
+  std::size_t detected_ = 0;
 };
 
 }  // namespace macarena

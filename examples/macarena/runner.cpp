@@ -4,10 +4,10 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <ostream>
 
 #include <hammer/errors.hpp>
-#include <hammer/skeleton/angles.hpp>
 #include <hammer/skeleton/readers.hpp>
 
 #include "macarena/svg_plot.hpp"
@@ -18,8 +18,6 @@
 
 namespace HAMMER {
 namespace macarena {
-
-RobotPairs::~RobotPairs() = default;
 
 namespace {
 
@@ -93,7 +91,6 @@ double Accuracy::both() const { return ratio(bothCorrect, scored); }
 double Accuracy::pose() const { return ratio(leftCorrect + rightCorrect, 2 * scored); }
 
 MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, std::ostream& out) {
-  if (options.interval == 0) throw UsageError("the decision interval must be at least one frame");
   std::unique_ptr<skeleton::SkeletonReader> reader = skeleton::openRecording(options.recording);
 
   MacarenaResult result;
@@ -108,51 +105,82 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
   }
   result.labelled = leftColumn >= 0 && rightColumn >= 0;
 
-  CoreOptions coreOptions;
-  coreOptions.threads = options.threads;
-  if (options.alwaysParallel) coreOptions.inlineThreshold = std::chrono::nanoseconds(0);
-  const Core::Ptr core = Core::make(coreOptions);
-  core->setConfidenceFunction(makeMacarenaConfidence(options.confidence));
-  robot.registerPosePairs(*core);
-  const StringVector registered = core->pairs();
-  for (const std::string& name : allPairNames()) {
-    if (std::find(registered.begin(), registered.end(), name) == registered.end()) {
-      throw UsageError(robot.name() + " did not register the pose pair \"" + name + "\"");
-    }
-  }
-  DanceOptions danceOptions;
-  danceOptions.interval = options.interval;
-  danceOptions.fsm = options.fsm;
-  const DanceModel::Ptr dance = DanceModel::registerWith(*core, danceOptions);
+  RecogniserOptions recogniserOptions;
+  recogniserOptions.threads = options.threads;
+  recogniserOptions.alwaysParallel = options.alwaysParallel;
+  recogniserOptions.interval = options.interval;
+  recogniserOptions.confidence = options.confidence;
+  recogniserOptions.fsm = options.fsm;
+  // The runner collects what it reports itself; the dance model keeps nothing.
+  recogniserOptions.history = 0;
+  MacarenaRecogniser recogniser(robot, recogniserOptions);
+  const Core& core = recogniser.core();
 
   out << "HAMMER Macarena: " << robot.name() << " on " << options.recording << "\n"
-      << "  " << core->pairCount() << " pairs in " << core->levels() << " levels, " << core->threads()
-      << " thread(s), decision every " << options.interval << " frames\n";
+      << "  " << core.pairCount() << " pairs in " << core.levels() << " levels, " << core.threads()
+      << " thread(s), decision every " << fixed(options.interval, 3) << " s of frame time\n";
   if (!result.labelled) out << "  (no left_pose/right_pose labels: accuracy not measured)\n";
   if (options.printTimeline) {
     out << "\n  #    frames        time (s)       left       right      "
         << (result.labelled ? "| truth left  truth right | correct" : "") << "\n";
   }
 
+  const bool plotting = !options.svgPath.empty();
   ConfidencePlot plot(robot.name() + " - " + options.recording);
-  IntervalDecider decider(options.interval);
   LabelCounts counts;
-  std::vector<double> times;
   skeleton::Skeleton frame;
-  std::size_t reported = 0;
+
+  // Reports what the last step (or finish) completed. A decision is taken
+  // by the frame that opens the next interval: the labels counted so far
+  // are the decided interval's, that frame's label is the next one's.
+  const auto report = [&]() {
+    for (const IntervalDecision& decision : recogniser.decisions()) {
+      if (plotting) plot.addDecision(decision);
+      IntervalResult interval;
+      interval.decision = decision;
+      interval.startTime = decision.startTime;
+      interval.endTime = decision.endTime;
+      interval.labelled =
+          result.labelled && counts.labelledFrames == decision.lastFrame + 1 - decision.firstFrame;
+      if (interval.labelled) {
+        interval.truth = {counts.majority(0), counts.majority(1)};
+        interval.leftCorrect = counts.isMajority(0, decision.figure.left);
+        interval.rightCorrect = counts.isMajority(1, decision.figure.right);
+        ++result.accuracy.scored;
+        result.accuracy.leftCorrect += interval.leftCorrect ? 1 : 0;
+        result.accuracy.rightCorrect += interval.rightCorrect ? 1 : 0;
+        result.accuracy.bothCorrect += interval.leftCorrect && interval.rightCorrect ? 1 : 0;
+      }
+      counts = LabelCounts();
+      ++result.decided;
+      if (options.keepIntervals) result.intervals.push_back(interval);
+
+      if (options.printTimeline) {
+        out << "  " << padLeft(std::to_string(decision.index), 3) << "  "
+            << pad(std::to_string(decision.firstFrame) + "-" + std::to_string(decision.lastFrame), 12)
+            << pad(fixed(interval.startTime, 2) + "-" + fixed(interval.endTime, 2), 15)
+            << pad(poseName(decision.figure.left), 11) << pad(poseName(decision.figure.right), 11);
+        if (interval.labelled) {
+          out << "| " << pad(poseName(interval.truth.left), 12) << pad(poseName(interval.truth.right), 12)
+              << "| " << (interval.leftCorrect ? "ok" : "NO") << ' ' << (interval.rightCorrect ? "ok" : "NO");
+        }
+        out << "\n";
+      }
+    }
+    for (const DanceDetection& d : recogniser.detections()) {
+      if (plotting) plot.addDetection(d);
+      result.detections.push_back(d);
+      out << "  >>> Macarena #" << d.number << " detected: frames " << d.firstFrame << "-" << d.lastFrame
+          << " (" << fixed(d.startTime, 2) << "-" << fixed(d.endTime, 2) << " s), intervals "
+          << d.firstInterval << "-" << d.lastInterval << "\n";
+    }
+  };
 
   while (reader->next(frame)) {
-    times.push_back(frame.time);
-    State::Ptr state;
-    try {
-      state = skeleton::armAngleState(frame);
-    } catch (const skeleton::MissingJointError& e) {
-      throw ParseError(reader->path(), reader->line(), 0,
-                       std::string("frame without the arm angles: ") + e.what());
-    }
+    Figure truth{Pose::Resting, Pose::Resting};
+    bool haveTruth = false;
     if (result.labelled) {
       const auto& values = csv->extraValues();
-      Figure truth{Pose::Resting, Pose::Resting};
       const std::string& l = values[static_cast<std::size_t>(leftColumn)];
       const std::string& r = values[static_cast<std::size_t>(rightColumn)];
       if (!l.empty() || !r.empty()) {
@@ -160,62 +188,35 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
           throw ParseError(reader->path(), reader->line(), 0,
                            "bad pose label \"" + (tryParsePose(l, truth.left) ? r : l) + "\"");
         }
-        counts.add(truth);
-        plot.addTruth(truth);
+        haveTruth = true;
       }
     }
-    core->step(state);
+    try {
+      recogniser.step(frame);
+    } catch (const skeleton::MissingJointError& e) {
+      throw ParseError(reader->path(), reader->line(), 0,
+                       std::string("frame without the arm angles: ") + e.what());
+    } catch (const UsageError& e) {
+      throw ParseError(reader->path(), reader->line(), 0, e.what());
+    }
     ++result.frames;
-    const ConfidenceMap confidences = core->confidences();
-    plot.addFrame(confidences);
 
-    IntervalDecision decision;
-    if (!decider.add(confidences, decision)) continue;
-    core->resetConfidences();
-    plot.addDecision(decision);
-
-    IntervalResult interval;
-    interval.decision = decision;
-    interval.startTime = times[decision.firstFrame];
-    interval.endTime = times[decision.lastFrame];
-    interval.labelled = result.labelled && counts.labelledFrames == options.interval;
-    if (interval.labelled) {
-      interval.truth = {counts.majority(0), counts.majority(1)};
-      interval.leftCorrect = counts.isMajority(0, decision.figure.left);
-      interval.rightCorrect = counts.isMajority(1, decision.figure.right);
-      ++result.accuracy.scored;
-      result.accuracy.leftCorrect += interval.leftCorrect ? 1 : 0;
-      result.accuracy.rightCorrect += interval.rightCorrect ? 1 : 0;
-      result.accuracy.bothCorrect += interval.leftCorrect && interval.rightCorrect ? 1 : 0;
-    }
-    counts = LabelCounts();
-    result.intervals.push_back(interval);
-
-    if (options.printTimeline) {
-      out << "  " << padLeft(std::to_string(decision.index), 3) << "  "
-          << pad(std::to_string(decision.firstFrame) + "-" + std::to_string(decision.lastFrame), 12)
-          << pad(fixed(interval.startTime, 2) + "-" + fixed(interval.endTime, 2), 15)
-          << pad(poseName(decision.figure.left), 11) << pad(poseName(decision.figure.right), 11);
-      if (interval.labelled) {
-        out << "| " << pad(poseName(interval.truth.left), 12) << pad(poseName(interval.truth.right), 12)
-            << "| " << (interval.leftCorrect ? "ok" : "NO") << ' ' << (interval.rightCorrect ? "ok" : "NO");
-      }
-      out << "\n";
-    }
-    const std::vector<DanceDetection> detections = dance->detections();
-    for (; reported < detections.size(); ++reported) {
-      const DanceDetection& d = detections[reported];
-      plot.addDetection(d);
-      out << "  >>> Macarena #" << d.number << " detected: frames " << d.firstFrame << "-" << d.lastFrame
-          << " (" << fixed(times[d.firstFrame], 2) << "-" << fixed(times[d.lastFrame], 2) << " s), intervals "
-          << d.firstInterval << "-" << d.lastInterval << "\n";
+    report();
+    if (haveTruth) counts.add(truth);
+    if (plotting) {
+      plot.addFrame(core.confidences());
+      if (haveTruth) plot.addTruth(truth);
     }
   }
+  // The end of the recording completes the last interval if its frames reach its end.
+  const std::size_t decidedBefore = result.decided;
+  const std::size_t open = recogniser.openFrames();
+  recogniser.finish();
+  report();
   result.skippedFrames = reader->skippedFrames();
-  result.detections = dance->detections();
 
-  out << "\n" << result.frames << " frames, " << result.intervals.size() << " intervals";
-  const std::size_t trailing = result.frames % options.interval;
+  out << "\n" << result.frames << " frames, " << result.decided << " intervals";
+  const std::size_t trailing = result.decided > decidedBefore ? 0 : open;
   if (trailing != 0) out << " (last " << trailing << " frames not decided)";
   if (result.skippedFrames != 0) out << ", " << result.skippedFrames << " untracked frames skipped";
   out << "\n";
@@ -231,7 +232,7 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
     out << " (the recording contains " << result.expectedPerformances << ")";
   }
   out << "\n";
-  if (!options.svgPath.empty()) {
+  if (plotting) {
     plot.writeFile(options.svgPath);
     out << "confidence plot written to " << options.svgPath << "\n";
   }
@@ -250,10 +251,21 @@ std::size_t parseCount(const std::string& option, const char* text, std::size_t 
   return static_cast<std::size_t>(v);
 }
 
+double parseSeconds(const std::string& option, const char* text) {
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !(v > 0) || v > 3600) {
+    throw UsageError(option + " expects a number of seconds > 0 (at most 3600), not \"" + text + "\"");
+  }
+  return v;
+}
+
 }  // namespace
 
-MacarenaOptions parseArguments(int argc, const char* const* argv, const std::string& defaultRecording) {
+MacarenaOptions parseArguments(int argc, const char* const* argv, const std::string& defaultRecording,
+                               bool* help) {
   MacarenaOptions options;
+  if (help != nullptr) *help = false;
   options.recording = defaultRecording;
   bool haveRecording = false;
   for (int i = 1; i < argc; ++i) {
@@ -265,11 +277,18 @@ MacarenaOptions parseArguments(int argc, const char* const* argv, const std::str
     if (arg == "--threads") {
       options.threads = parseCount(arg, value(), 1);
     } else if (arg == "--interval") {
-      options.interval = parseCount(arg, value(), 1);
+      options.interval = parseSeconds(arg, value());
     } else if (arg == "--svg") {
       options.svgPath = value();
     } else if (arg == "--quiet") {
       options.printTimeline = false;
+    } else if ((arg == "--help" || arg == "-h") && help != nullptr) {
+      *help = true;
+      return options;
+    } else if (arg == "-") {
+      if (haveRecording) throw UsageError("more than one recording given: -");
+      options.recording = arg;
+      haveRecording = true;
     } else if (!arg.empty() && arg[0] == '-') {
       throw UsageError("unknown option " + arg);
     } else if (!haveRecording) {
@@ -284,15 +303,17 @@ MacarenaOptions parseArguments(int argc, const char* const* argv, const std::str
 
 std::string usage(const std::string& program) {
   return "usage: " + program +
-         " [recording] [--threads N] [--svg out.svg] [--interval N] [--quiet]\n"
-         "  recording   skeleton recording (own CSV, MSRC-12 or PRECOG);\n"
+         " [recording|-] [--threads N] [--svg out.svg] [--interval SECONDS] [--quiet] [--help]\n"
+         "  recording   skeleton recording (own CSV, MSRC-12 or PRECOG), '-' for stdin;\n"
          "              default: " +
          defaultRecordingPath() +
          "\n"
          "  --threads   worker threads of the Core (default 1)\n"
          "  --svg       write the confidence plot to this file\n"
-         "  --interval  frames per decision (default 15)\n"
-         "  --quiet     print only the detections and the accuracy\n";
+         "  --interval  seconds of frame time per decision (default 0.5: 15 frames at 30 Hz)\n"
+         "  --quiet     print only the detections and the accuracy\n"
+         "  --help      print this help and exit\n"
+         "exit status: 0 on success, 1 if the run failed, 2 on a usage error\n";
 }
 
 std::string defaultRecordingPath() {

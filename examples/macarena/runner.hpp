@@ -16,31 +16,10 @@
 #include "macarena/confidence.hpp"
 #include "macarena/dance.hpp"
 #include "macarena/macarena.hpp"
+#include "macarena/recogniser.hpp"
 
 namespace HAMMER {
 namespace macarena {
-
-/**
- * A robot's pose pairs. An implementation registers ten pairs with the Core,
- * one per arm and pose, named pairName(arm, pose); the pairs of an arm
- * subscribe to armAspects(arm) and predict those three angles. Same-arm
- * pairs that share a body part declare it with PairOptions::exclusionGroup.
- *
- * Thread safety: runMacarena() calls registerPosePairs() once, on its own
- * thread, before the first step; the models it registers then run on the
- * Core's threads under the Core's rules (InverseModel, ForwardModel).
- */
-class RobotPairs {
- public:
-  virtual ~RobotPairs();
-  /** The robot's name, e.g. "Nao". */
-  virtual std::string name() const = 0;
-  /**
-   * Registers the ten pose pairs with @p core.
-   * @throws RegistrationError as Core::registerPair
-   */
-  virtual void registerPosePairs(Core& core) = 0;
-};
 
 /** Settings of runMacarena(). */
 struct MacarenaOptions {
@@ -51,11 +30,13 @@ struct MacarenaOptions {
    * to repay waking them (CoreOptions::inlineThreshold = 0); for tests.
    */
   bool alwaysParallel = false;
-  std::size_t interval = 15;     ///< frames per decision
+  double interval = 0.5;         ///< seconds per decision (15 frames at 30 Hz)
   std::string svgPath;           ///< where to write the plot; empty: no plot
   ConfidenceOptions confidence;  ///< thresholds of equation 2
   FsmOptions fsm;                ///< tolerance of the FSM
   bool printTimeline = true;     ///< print one line per interval
+  /** Keep every interval in MacarenaResult::intervals (per-interval memory; off for endless streams). */
+  bool keepIntervals = true;
 };
 
 /** One interval as the runner saw it. */
@@ -97,7 +78,8 @@ struct MacarenaResult {
   std::string robot;
   std::size_t frames = 0;         ///< frames read (and stepped)
   std::size_t skippedFrames = 0;  ///< untracked frames the reader skipped
-  std::vector<IntervalResult> intervals;
+  std::size_t decided = 0;        ///< intervals decided
+  std::vector<IntervalResult> intervals;  ///< every decided interval (MacarenaOptions::keepIntervals)
   std::vector<DanceDetection> detections;
   Accuracy accuracy;
   bool labelled = false;          ///< the recording has left_pose/right_pose columns
@@ -105,12 +87,13 @@ struct MacarenaResult {
 };
 
 /**
- * Runs the Macarena example: reads @p options.recording frame by frame,
- * turns each frame into the six-angle State (skeleton::armAngleState),
- * steps a Core holding @p robot's ten pose pairs and the dance model,
- * applies the interval rule (then resets the confidences), prints the
- * timeline, the detections and the accuracy to @p out, writes the SVG plot
- * if asked, and returns the measurements.
+ * Runs the Macarena example: reads @p options.recording frame by frame
+ * (a path, or "-" for stdin) and steps a MacarenaRecogniser holding
+ * @p robot's ten pose pairs and the dance model, which decides every
+ * @p options.interval seconds of frame time; prints the timeline, the
+ * detections and the accuracy to @p out, writes the SVG plot if asked, and
+ * returns the measurements. Memory per frame is constant: only the plot,
+ * when asked for, keeps per-frame values (bounded, see ConfidencePlot).
  *
  * Thread safety: each call builds its own Core and reader; calls with
  * different RobotPairs objects may run concurrently.
@@ -123,11 +106,13 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
 
 /**
  * Parses the command line shared by the examples:
- * `[recording] [--threads N] [--svg out.svg] [--interval N] [--quiet]`.
+ * `[recording|-] [--threads N] [--svg out.svg] [--interval SECONDS] [--quiet] [--help]`.
+ * Sets @p help (and returns the defaults) when `--help` or `-h` is given.
  * @p defaultRecording is used when no recording is given.
  * @throws UsageError on an unknown option or a bad number
  */
-MacarenaOptions parseArguments(int argc, const char* const* argv, const std::string& defaultRecording);
+MacarenaOptions parseArguments(int argc, const char* const* argv, const std::string& defaultRecording,
+                               bool* help = nullptr);
 
 /** The usage line of parseArguments(). */
 std::string usage(const std::string& program);

@@ -55,6 +55,10 @@ Pose armPose(const Figure& f, Arm arm) { return arm == Arm::Left ? f.left : f.ri
 ConfidencePlot::ConfidencePlot(const std::string& title) : title_(title), series_(allPairNames().size()) {}
 
 void ConfidencePlot::addFrame(const ConfidenceMap& confidences) {
+  if (frames_ >= kMaxFrames) {
+    truncated_ = true;
+    return;
+  }
   const StringVector& names = allPairNames();
   for (std::size_t i = 0; i < names.size(); ++i) {
     const auto it = confidences.find(names[i]);
@@ -67,13 +71,18 @@ void ConfidencePlot::addFrame(const ConfidenceMap& confidences) {
 }
 
 void ConfidencePlot::addTruth(const Figure& truth) {
+  if (truncated_) return;
   truth_.resize(frames_ > 0 ? frames_ - 1 : 0, truth);
   truth_.push_back(truth);
 }
 
-void ConfidencePlot::addDecision(const IntervalDecision& decision) { decisions_.push_back(decision); }
+void ConfidencePlot::addDecision(const IntervalDecision& decision) {
+  if (decision.lastFrame < kMaxFrames) decisions_.push_back(decision);
+}
 
-void ConfidencePlot::addDetection(const DanceDetection& detection) { detections_.push_back(detection); }
+void ConfidencePlot::addDetection(const DanceDetection& detection) {
+  if (detection.lastFrame < kMaxFrames) detections_.push_back(detection);
+}
 
 void ConfidencePlot::write(std::ostream& out) const {
   const double left = 80, right = 170, top = 50, panelHeight = 240, stripHeight = 14, gap = 70;

@@ -22,7 +22,10 @@ namespace macarena {
 
 /**
  * Collects the confidence of the ten pose pairs frame by frame and the
- * decisions, then writes them as SVG.
+ * decisions, then writes them as SVG. It keeps at most kMaxFrames frames
+ * (and the decisions and detections within them), so that plotting a
+ * stream that never ends holds bounded memory; later frames are ignored
+ * and truncated() says so.
  *
  * Thread safety: none; fill and write it from one thread.
  */
@@ -44,7 +47,12 @@ class ConfidencePlot {
   /** Marks a detected performance. */
   void addDetection(const DanceDetection& detection);
 
+  /** Frames the plot keeps at most: 20 minutes at 30 Hz. */
+  static constexpr std::size_t kMaxFrames = 36000;
+
   std::size_t frames() const { return frames_; }
+  /** True once a frame beyond kMaxFrames was ignored. */
+  bool truncated() const { return truncated_; }
 
   /** Writes the SVG document. */
   void write(std::ostream& out) const;
@@ -54,6 +62,7 @@ class ConfidencePlot {
  private:
   std::string title_;
   std::size_t frames_ = 0;
+  bool truncated_ = false;
   std::vector<std::vector<double>> series_;  // per pair of allPairNames(), per frame
   std::vector<Figure> truth_;
   std::vector<IntervalDecision> decisions_;

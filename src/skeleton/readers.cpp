@@ -1,6 +1,7 @@
 #include <hammer/skeleton/readers.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,10 @@
 #include <istream>
 #include <limits>
 #include <system_error>
+#include <utility>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace HAMMER {
 namespace skeleton {
@@ -23,11 +28,23 @@ namespace detail {
  * ParseError. Lines are handed out as (pointer, length) into the buffer,
  * valid until the next call, without the '\n' and one trailing '\r'; so LF,
  * CRLF and a mix of both are all accepted.
+ *
+ * It asks its stream only for what the stream has: a pipe, a FIFO or a
+ * socket gives up each line as soon as it has arrived, instead of after a
+ * whole buffer's worth.
+ *
+ * For sniffing a format, keepAll() makes it keep every byte it has read
+ * (bounded by kMaxSniffBytes), so that takeBytes() can hand them to the
+ * reader that then starts over on the same stream: nothing is read twice
+ * from the stream and nothing is reopened.
  */
 class LineSource {
  public:
-  LineSource(std::istream& in, const std::string& name) : in_(in), name_(name) {
-    buffer_.resize(kInitialBuffer);
+  /** Reads @p in, as if @p initial had been read from it first. */
+  LineSource(std::istream& in, std::string name, std::vector<char> initial = std::vector<char>())
+      : in_(in), name_(std::move(name)), buffer_(std::move(initial)) {
+    end_ = buffer_.size();
+    buffer_.resize(std::max(kInitialBuffer, end_));
   }
 
   /** @return false at the end of the stream */
@@ -52,9 +69,23 @@ class LineSource {
 
   std::size_t lineNumber() const { return lineNumber_; }
 
+  /** Keeps every byte read from now on (up to kMaxSniffBytes in all), for takeBytes(). */
+  void keepAll() { keep_ = true; }
+
+  /** Every byte read from the stream so far (only complete after keepAll() from the start). */
+  std::vector<char> takeBytes() {
+    buffer_.resize(end_);
+    std::vector<char> bytes;
+    bytes.swap(buffer_);
+    start_ = scan_ = end_ = 0;
+    return bytes;
+  }
+
  private:
   static constexpr std::size_t kInitialBuffer = std::size_t(1) << 16;
   static constexpr std::size_t kMaxBuffer = kMaxLineLength + 2;
+  // The comment lines (at most kMaxLineLength in all) and the first line.
+  static constexpr std::size_t kMaxSniffBytes = 2 * kMaxBuffer + kInitialBuffer;
 
   bool emit(const char* begin, std::size_t length, std::size_t consumedTo, const char*& line,
             std::size_t& outLength) {
@@ -76,32 +107,120 @@ class LineSource {
   // Moves the unconsumed tail to the front (growing the buffer if the tail
   // fills it) and appends what the stream has.
   void fill() {
-    const std::size_t pending = end_ - start_;
-    if (start_ > 0) {
-      std::memmove(buffer_.data(), buffer_.data() + start_, pending);
-      start_ = 0;
-      end_ = pending;
-      scan_ = pending;
+    if (keep_) {
+      if (end_ == buffer_.size()) {
+        if (buffer_.size() >= kMaxSniffBytes) {
+          throw ParseError(name_, lineNumber_ + 1, 1,
+                           "no data line in the first " + std::to_string(kMaxSniffBytes) + " bytes");
+        }
+        buffer_.resize(std::min(buffer_.size() * 2, kMaxSniffBytes));
+      }
+    } else {
+      const std::size_t pending = end_ - start_;
+      if (start_ > 0) {
+        std::memmove(buffer_.data(), buffer_.data() + start_, pending);
+        start_ = 0;
+        end_ = pending;
+        scan_ = pending;
+      }
+      if (end_ == buffer_.size()) {
+        buffer_.resize(std::min(buffer_.size() * 2, kMaxBuffer));
+      }
     }
-    if (end_ == buffer_.size()) {
-      buffer_.resize(std::min(buffer_.size() * 2, kMaxBuffer));
+    std::streambuf* in = in_.rdbuf();
+    const std::size_t room = buffer_.size() - end_;
+    std::streamsize available = in == nullptr ? -1 : in->in_avail();
+    if (available == 0) {
+      // Nothing buffered: wait for at least one byte (or the end).
+      if (std::char_traits<char>::eq_int_type(in->sgetc(), std::char_traits<char>::eof())) {
+        available = -1;
+      } else {
+        available = std::max<std::streamsize>(in->in_avail(), 1);
+      }
     }
-    in_.read(buffer_.data() + end_, static_cast<std::streamsize>(buffer_.size() - end_));
-    const std::streamsize got = in_.gcount();
-    if (in_.bad()) throw ParseError(name_, lineNumber_ + 1, 0, "read error");
+    if (available < 0) {
+      if (in_.bad()) throw ParseError(name_, lineNumber_ + 1, 0, "read error");
+      eof_ = true;
+      return;
+    }
+    const std::streamsize got =
+        in->sgetn(buffer_.data() + end_, std::min(static_cast<std::streamsize>(room), available));
+    if (got <= 0) {
+      eof_ = true;
+      return;
+    }
     end_ += static_cast<std::size_t>(got);
-    // A short read means end of file (or a failed stream, which holds nothing more).
-    if (got == 0 || !in_) eof_ = true;
   }
 
   std::istream& in_;
-  const std::string& name_;
+  std::string name_;
   std::vector<char> buffer_;
   std::size_t start_ = 0;  // first unconsumed byte
   std::size_t scan_ = 0;   // bytes before this hold no '\n' (after start_)
   std::size_t end_ = 0;    // end of valid data
   std::size_t lineNumber_ = 0;
   bool eof_ = false;
+  bool keep_ = false;
+};
+
+/**
+ * A stream buffer over a POSIX file descriptor that returns from a read as
+ * soon as the descriptor has data (stdin, a FIFO, a pipe), unlike the
+ * standard streams, which wait for a full buffer or read a byte at a time.
+ */
+class FdStreambuf : public std::streambuf {
+ public:
+  /** @param own close @p fd on destruction */
+  FdStreambuf(int fd, bool own, std::string name) : fd_(fd), own_(own), name_(std::move(name)) {
+    buffer_.resize(std::size_t(1) << 16);
+    setg(buffer_.data(), buffer_.data(), buffer_.data());
+  }
+  ~FdStreambuf() override {
+    if (own_) ::close(fd_);
+  }
+  FdStreambuf(const FdStreambuf&) = delete;
+  FdStreambuf& operator=(const FdStreambuf&) = delete;
+
+ protected:
+  int_type underflow() override {
+    if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
+    for (;;) {
+      const ssize_t got = ::read(fd_, buffer_.data(), buffer_.size());
+      if (got > 0) {
+        setg(buffer_.data(), buffer_.data(), buffer_.data() + got);
+        return traits_type::to_int_type(*gptr());
+      }
+      if (got == 0) return traits_type::eof();
+      if (errno != EINTR) {
+        throw ParseError(name_, 0, 0, std::string("read error: ") + std::strerror(errno));
+      }
+    }
+  }
+  std::streamsize showmanyc() override { return egptr() - gptr(); }
+
+ private:
+  int fd_;
+  bool own_;
+  std::string name_;
+  std::vector<char> buffer_;
+};
+
+/** An input stream that owns its stream buffer. */
+class OwnedStream : public std::istream {
+ public:
+  explicit OwnedStream(std::unique_ptr<std::streambuf> buffer)
+      : std::istream(buffer.get()), buffer_(std::move(buffer)) {}
+
+ private:
+  std::unique_ptr<std::streambuf> buffer_;
+};
+
+/** What a reader built by openRecording() reads: a stream, maybe owned, and bytes already read. */
+struct ReaderInput {
+  std::unique_ptr<std::istream> owned;
+  std::istream* in = nullptr;
+  std::string name;
+  std::vector<char> prefix;
 };
 
 }  // namespace detail
@@ -174,8 +293,8 @@ class Scanner {
     if (std::fabs(v) > limit) {
       char bound[32];
       std::snprintf(bound, sizeof bound, "%g", limit);
-      fail(p, "value " + quote(p, static_cast<std::size_t>(r.ptr - p)) + " out of range (|v| > " +
-                  bound + ")");
+      fail(p,
+           "value " + quote(p, static_cast<std::size_t>(r.ptr - p)) + " out of range (|v| > " + bound + ")");
     }
     if (r.ptr < end_ && *r.ptr != separator && *r.ptr != ' ') {
       failBadNumber(p, separator);
@@ -189,15 +308,14 @@ class Scanner {
     Int v = 0;
     const std::from_chars_result r = std::from_chars(p, end_, v);
     if (r.ec == std::errc::result_out_of_range) {
-      fail(p, std::string(what) + " out of range: " +
-                  quote(p, static_cast<std::size_t>(tokenEnd(p, end_, separator) - p)));
+      fail(p, std::string(what) +
+                  " out of range: " + quote(p, static_cast<std::size_t>(tokenEnd(p, end_, separator) - p)));
     }
-    if (r.ec != std::errc() || r.ptr == p ||
-        (r.ptr < end_ && *r.ptr != separator && *r.ptr != ' ')) {
+    if (r.ec != std::errc() || r.ptr == p || (r.ptr < end_ && *r.ptr != separator && *r.ptr != ' ')) {
       const char* t = tokenEnd(p, end_, separator);
       if (t == p && p == end_) fail(p, std::string("missing ") + what + " at end of line");
-      fail(p, std::string(what) + " is not an integer: " +
-                  quote(p, static_cast<std::size_t>(std::max(t, p + 1) - p)));
+      fail(p, std::string(what) +
+                  " is not an integer: " + quote(p, static_cast<std::size_t>(std::max(t, p + 1) - p)));
     }
     p = r.ptr;
     return v;
@@ -236,24 +354,30 @@ std::unique_ptr<std::ifstream> openFile(const std::string& path) {
 // person's right shoulder has the larger x, as SDK SHOULDER_RIGHT does), so
 // SDK "left" maps to the person's left without mirroring.
 const Joint kSdkOrder[kJointCount] = {
-    Joint::HipCenter,     Joint::Spine,      Joint::ShoulderCenter, Joint::Head,
-    Joint::LeftShoulder,  Joint::LeftElbow,  Joint::LeftWrist,      Joint::LeftHand,
-    Joint::RightShoulder, Joint::RightElbow, Joint::RightWrist,     Joint::RightHand,
-    Joint::LeftHip,       Joint::LeftKnee,   Joint::LeftAnkle,      Joint::LeftFoot,
-    Joint::RightHip,      Joint::RightKnee,  Joint::RightAnkle,     Joint::RightFoot};
+    Joint::HipCenter,  Joint::Spine,     Joint::ShoulderCenter, Joint::Head,          Joint::LeftShoulder,
+    Joint::LeftElbow,  Joint::LeftWrist, Joint::LeftHand,       Joint::RightShoulder, Joint::RightElbow,
+    Joint::RightWrist, Joint::RightHand, Joint::LeftHip,        Joint::LeftKnee,      Joint::LeftAnkle,
+    Joint::LeftFoot,   Joint::RightHip,  Joint::RightKnee,      Joint::RightAnkle,    Joint::RightFoot};
 
 const char* const kPrecogHeader[kJointCount] = {
-    "HipCenter", "Spine",      "ShoulderCenter", "Head",     "ShoulderLeft", "ElbowLeft",
-    "WristLeft", "HandLeft",   "ShoulderRight",  "ElbowRight", "WristRight", "HandRight",
-    "HipLeft",   "KneeLeft",   "AnkleLeft",      "FootLeft", "HipRight",     "KneeRight",
-    "AnkleRight", "FootRight"};
+    "HipCenter", "Spine",         "ShoulderCenter", "Head",       "ShoulderLeft", "ElbowLeft", "WristLeft",
+    "HandLeft",  "ShoulderRight", "ElbowRight",     "WristRight", "HandRight",    "HipLeft",   "KneeLeft",
+    "AnkleLeft", "FootLeft",      "HipRight",       "KneeRight",  "AnkleRight",   "FootRight"};
 
 constexpr int kPrecogMaxLabel = 8;
 
-const char* const kGestureNames[12] = {"lift outstretched arms", "Duck",  "Push right",
-                                       "Goggles",                "Wind it up", "Shoot",
-                                       "Bow",                    "Throw", "Had enough",
-                                       "Change weapon",          "Beat both", "Kick"};
+const char* const kGestureNames[12] = {"lift outstretched arms",
+                                       "Duck",
+                                       "Push right",
+                                       "Goggles",
+                                       "Wind it up",
+                                       "Shoot",
+                                       "Bow",
+                                       "Throw",
+                                       "Had enough",
+                                       "Change weapon",
+                                       "Beat both",
+                                       "Kick"};
 
 }  // namespace
 
@@ -265,6 +389,11 @@ SkeletonReader::SkeletonReader(const std::string& path)
 SkeletonReader::SkeletonReader(std::istream& in, const std::string& name)
     : path_(name), source_(new detail::LineSource(in, path_)) {}
 
+SkeletonReader::SkeletonReader(detail::ReaderInput&& input)
+    : path_(input.name),
+      file_(std::move(input.owned)),
+      source_(new detail::LineSource(*input.in, path_, std::move(input.prefix))) {}
+
 SkeletonReader::~SkeletonReader() = default;
 
 std::size_t SkeletonReader::line() const { return source_->lineNumber(); }
@@ -275,12 +404,13 @@ void SkeletonReader::fail(std::size_t column, const std::string& message) const 
 
 // ------------------------------------------------------------- CsvSkeletonReader
 
-CsvSkeletonReader::CsvSkeletonReader(const std::string& path) : SkeletonReader(path) {
+CsvSkeletonReader::CsvSkeletonReader(const std::string& path) : SkeletonReader(path) { readHeader(); }
+
+CsvSkeletonReader::CsvSkeletonReader(std::istream& in, const std::string& name) : SkeletonReader(in, name) {
   readHeader();
 }
 
-CsvSkeletonReader::CsvSkeletonReader(std::istream& in, const std::string& name)
-    : SkeletonReader(in, name) {
+CsvSkeletonReader::CsvSkeletonReader(detail::ReaderInput&& input) : SkeletonReader(std::move(input)) {
   readHeader();
 }
 
@@ -302,8 +432,8 @@ void CsvSkeletonReader::readHeader() {
       std::size_t skip = (length > 1 && line[1] == ' ') ? 2 : 1;
       commentBytes += length;
       if (commentBytes > kMaxLineLength) {
-        fail(1, "comment lines before the header exceed " + std::to_string(kMaxLineLength) +
-                    " bytes in total");
+        fail(1,
+             "comment lines before the header exceed " + std::to_string(kMaxLineLength) + " bytes in total");
       }
       comments_.emplace_back(line + skip, length - skip);
       continue;
@@ -331,6 +461,10 @@ void CsvSkeletonReader::readHeader() {
       if (haveTime) fail(col, "duplicate column 'time'");
       haveTime = true;
       column.kind = ColumnKind::Time;
+    } else if (n == 4 && std::memcmp(p, "body", 4) == 0) {
+      if (hasBody_) fail(col, "duplicate column 'body'");
+      hasBody_ = true;
+      column.kind = ColumnKind::Body;
     } else if (n > 2 && p[n - 2] == '_' && (p[n - 1] == 'x' || p[n - 1] == 'y' || p[n - 1] == 'z') &&
                jointFromName(p, n - 2, joint)) {
       const int axis = p[n - 1] - 'x';
@@ -368,8 +502,7 @@ void CsvSkeletonReader::readHeader() {
       if (cols[axis] == 0) {
         const std::size_t at = std::max({cols[0], cols[1], cols[2]});
         fail(at, std::string("joint ") + jointName(static_cast<Joint>(j)) + " has no '" +
-                     jointName(static_cast<Joint>(j)) + "_" + static_cast<char>('x' + axis) +
-                     "' column");
+                     jointName(static_cast<Joint>(j)) + "_" + static_cast<char>('x' + axis) + "' column");
       }
     }
     order.emplace_back(std::min({cols[0], cols[1], cols[2]}), static_cast<Joint>(j));
@@ -393,6 +526,7 @@ bool CsvSkeletonReader::next(Skeleton& frame) {
     std::fill(std::begin(firstCell), std::end(firstCell), std::size_t(0));
     frame.time = 0;
     frame.label = -1;
+    frame.body = 0;
     for (JointSample& j : frame.joints) j = JointSample();
 
     const char* const e = line + length;
@@ -411,10 +545,17 @@ bool CsvSkeletonReader::next(Skeleton& frame) {
           const char* t = p;
           const double time = s.number(t, std::numeric_limits<double>::max(), ',');
           if (t != q) s.failBadNumber(p, ',');
-          if (anyRow_ && time < lastTime_) {
+          if (!hasBody_ && anyRow_ && time < lastTime_) {
             s.fail(p, "time goes backwards: " + quote(p, static_cast<std::size_t>(q - p)));
           }
           frame.time = time;
+          break;
+        }
+        case ColumnKind::Body: {
+          if (p == q) s.fail(p, "empty body id");
+          const char* b = p;
+          frame.body = s.integer<std::int64_t>(b, ',', "body id");
+          if (b != q) s.fail(p, "body id is not an integer: " + quote(p, static_cast<std::size_t>(q - p)));
           break;
         }
         case ColumnKind::X:
@@ -433,7 +574,9 @@ bool CsvSkeletonReader::next(Skeleton& frame) {
         }
         case ColumnKind::Extra: {
           const char* bad = findControl(p, q);
-          if (bad != nullptr) s.fail(bad, "control character in column " + quote(extraColumns_[c.extra].data(), extraColumns_[c.extra].size()));
+          if (bad != nullptr)
+            s.fail(bad, "control character in column " +
+                            quote(extraColumns_[c.extra].data(), extraColumns_[c.extra].size()));
           extraValues_[c.extra].assign(p, q);
           break;
         }
@@ -443,8 +586,8 @@ bool CsvSkeletonReader::next(Skeleton& frame) {
       p = q + 1;
     }
     if (field < columns_.size()) {
-      s.fail(e, "truncated line: " + std::to_string(field) + " of " +
-                    std::to_string(columns_.size()) + " fields");
+      s.fail(e, "truncated line: " + std::to_string(field) + " of " + std::to_string(columns_.size()) +
+                    " fields");
     }
     bool any = false;
     for (const Joint j : joints_) {
@@ -476,6 +619,8 @@ Msrc12Reader::Msrc12Reader(const std::string& path) : SkeletonReader(path) {}
 
 Msrc12Reader::Msrc12Reader(std::istream& in, const std::string& name) : SkeletonReader(in, name) {}
 
+Msrc12Reader::Msrc12Reader(detail::ReaderInput&& input) : SkeletonReader(std::move(input)) {}
+
 Msrc12Reader::~Msrc12Reader() = default;
 
 bool Msrc12Reader::next(Skeleton& frame) {
@@ -495,8 +640,7 @@ bool Msrc12Reader::next(Skeleton& frame) {
     for (std::size_t i = 1; i < kNumbers; ++i) {
       while (p < e && *p == ' ') ++p;
       if (p == e) {
-        s.fail(p, "truncated line: " + std::to_string(i) + " of " + std::to_string(kNumbers) +
-                      " numbers");
+        s.fail(p, "truncated line: " + std::to_string(i) + " of " + std::to_string(kNumbers) + " numbers");
       }
       values[i - 1] = s.number(p, kMaxCoordinate, ' ');
     }
@@ -505,8 +649,7 @@ bool Msrc12Reader::next(Skeleton& frame) {
       s.fail(p, "too many fields: expected " + std::to_string(kNumbers) + " numbers");
     }
     if (lastTimeUs_ > t && frames_ + skipped_ > 0) {
-      s.fail(timeAt, "time goes backwards: " + std::to_string(t) + " after " +
-                         std::to_string(lastTimeUs_));
+      s.fail(timeAt, "time goes backwards: " + std::to_string(t) + " after " + std::to_string(lastTimeUs_));
     }
     lastTimeUs_ = t;
 
@@ -525,6 +668,7 @@ bool Msrc12Reader::next(Skeleton& frame) {
     }
     frame.time = static_cast<double>(t) / 1e6;
     frame.label = -1;
+    frame.body = 0;
     ++frames_;
     return true;
   }
@@ -547,6 +691,11 @@ PrecogReader::PrecogReader(std::istream& in, const std::string& name, double fra
   if (!(framePeriod > 0) || !std::isfinite(framePeriod)) {
     throw UsageError("PrecogReader: frame period must be a positive finite number of seconds");
   }
+  readHeader();
+}
+
+PrecogReader::PrecogReader(detail::ReaderInput&& input)
+    : SkeletonReader(std::move(input)), framePeriod_(kDefaultFramePeriod) {
   readHeader();
 }
 
@@ -628,6 +777,7 @@ bool PrecogReader::next(Skeleton& frame) {
     }
     frame.time = static_cast<double>(index) * framePeriod_;
     frame.label = label;
+    frame.body = 0;
     ++frames_;
     return true;
   }
@@ -636,35 +786,18 @@ bool PrecogReader::next(Skeleton& frame) {
 
 // ------------------------------------------------------------------ openRecording
 
-std::unique_ptr<SkeletonReader> openRecording(const std::string& path) {
-  std::string first;
-  std::size_t lineNumber = 0;
-  {
-    std::unique_ptr<std::ifstream> file = openFile(path);
-    detail::LineSource source(*file, path);
-    const char* line = nullptr;
-    std::size_t length = 0;
-    for (;;) {
-      if (!source.next(line, length)) {
-        throw ParseError(path, source.lineNumber() + 1, 1,
-                         source.lineNumber() == 0 ? "empty file: unknown recording format"
-                                                  : "no data line: unknown recording format");
-      }
-      if (length > 0 && line[0] == '#') continue;
-      break;
-    }
-    first.assign(line, length);
-    lineNumber = source.lineNumber();
-  }
-  if (first.compare(0, 10, "HipCenter;") == 0) {
-    return std::unique_ptr<SkeletonReader>(new PrecogReader(path));
-  }
+namespace {
+
+enum class Format { Csv, Precog, Msrc12, Unknown };
+
+// The format a first data line (the first line that is not a `#` comment) calls for.
+Format sniff(const char* line, std::size_t length) {
+  const std::string first(line, length);
+  if (first.compare(0, 10, "HipCenter;") == 0) return Format::Precog;
   for (std::size_t b = 0; b <= first.size();) {
     std::size_t c = first.find(',', b);
     if (c == std::string::npos) c = first.size();
-    if (first.compare(b, c - b, "time") == 0) {
-      return std::unique_ptr<SkeletonReader>(new CsvSkeletonReader(path));
-    }
+    if (first.compare(b, c - b, "time") == 0) return Format::Csv;
     b = c + 1;
   }
   std::size_t numbers = 0;
@@ -681,13 +814,76 @@ std::unique_ptr<SkeletonReader> openRecording(const std::string& path) {
     ++numbers;
     b = static_cast<std::size_t>(r.ptr - first.data());
   }
-  if (onlyNumbers && numbers == 1 + 4 * kJointCount) {
-    return std::unique_ptr<SkeletonReader>(new Msrc12Reader(path));
+  if (onlyNumbers && numbers == 1 + 4 * kJointCount) return Format::Msrc12;
+  return Format::Unknown;
+}
+
+}  // namespace
+
+std::unique_ptr<SkeletonReader> openRecording(std::istream& in, const std::string& name) {
+  detail::ReaderInput input;
+  input.in = &in;
+  input.name = name;
+  return detail::openReader(std::move(input));
+}
+
+std::unique_ptr<SkeletonReader> openRecording(const std::string& path) {
+  detail::ReaderInput input;
+  if (path == "-") {
+    input.name = "stdin";
+    input.owned.reset(new detail::OwnedStream(
+        std::unique_ptr<std::streambuf>(new detail::FdStreambuf(STDIN_FILENO, false, input.name))));
+  } else {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw ParseError(path, 0, 0, std::string("cannot open file: ") + std::strerror(errno));
+    input.name = path;
+    input.owned.reset(
+        new detail::OwnedStream(std::unique_ptr<std::streambuf>(new detail::FdStreambuf(fd, true, path))));
   }
-  throw ParseError(path, lineNumber, 1,
+  input.in = input.owned.get();
+  return detail::openReader(std::move(input));
+}
+
+namespace detail {
+
+std::unique_ptr<SkeletonReader> openReader(ReaderInput&& input) {
+  Format format = Format::Unknown;
+  std::size_t lineNumber = 0;
+  {
+    LineSource source(*input.in, input.name);
+    source.keepAll();
+    const char* line = nullptr;
+    std::size_t length = 0;
+    for (;;) {
+      if (!source.next(line, length)) {
+        throw ParseError(input.name, source.lineNumber() + 1, 1,
+                         source.lineNumber() == 0 ? "empty file: unknown recording format"
+                                                  : "no data line: unknown recording format");
+      }
+      if (length > 0 && line[0] == '#') continue;
+      break;
+    }
+    format = sniff(line, length);
+    lineNumber = source.lineNumber();
+    // The reader starts over from the first byte, from its own copy.
+    input.prefix = source.takeBytes();
+  }
+  switch (format) {
+    case Format::Csv:
+      return std::unique_ptr<SkeletonReader>(new CsvSkeletonReader(std::move(input)));
+    case Format::Precog:
+      return std::unique_ptr<SkeletonReader>(new PrecogReader(std::move(input)));
+    case Format::Msrc12:
+      return std::unique_ptr<SkeletonReader>(new Msrc12Reader(std::move(input)));
+    case Format::Unknown:
+      break;
+  }
+  throw ParseError(input.name, lineNumber, 1,
                    "unknown recording format: expected a CSV header with a 'time' column, a "
                    "PRECOG header starting 'HipCenter;' or 81 MSRC-12 numbers");
 }
+
+}  // namespace detail
 
 // ------------------------------------------------------------------ tagstream
 
@@ -717,12 +913,13 @@ std::vector<Tag> readTagstream(std::istream& in, const std::string& name) {
     if (tick > kMaxTick) s.fail(line, "tick too large to convert to microseconds");
     if (p == e || *p != ';') s.fail(p, "expected ';' after the tick");
     if (!tags.empty() && tick < tags.back().tick) {
-      s.fail(line, "ticks not sorted: " + std::to_string(tick) + " after " +
-                       std::to_string(tags.back().tick));
+      s.fail(line,
+             "ticks not sorted: " + std::to_string(tick) + " after " + std::to_string(tags.back().tick));
     }
     ++p;
     const char* text = p;
-    if (p == e || *p != 'G') s.fail(p, "expected a gesture 'G<n> <name>', found " + quote(p, static_cast<std::size_t>(e - p)));
+    if (p == e || *p != 'G')
+      s.fail(p, "expected a gesture 'G<n> <name>', found " + quote(p, static_cast<std::size_t>(e - p)));
     ++p;
     const char* numberAt = p;
     int gesture = 0;

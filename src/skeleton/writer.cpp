@@ -22,7 +22,7 @@ bool hasControl(const std::string& s) {
 
 // True if the reader would take @p name for the time or a joint column.
 bool isReservedColumn(const std::string& name) {
-  if (name == "time") return true;
+  if (name == "time" || name == "body") return true;
   const std::size_t n = name.size();
   Joint joint;
   return n > 2 && name[n - 2] == '_' && (name[n - 1] == 'x' || name[n - 1] == 'y' || name[n - 1] == 'z') &&
@@ -40,18 +40,19 @@ void appendFixed(std::string& out, double value) {
 
 CsvSkeletonWriter::CsvSkeletonWriter(std::ostream& out, const std::vector<Joint>& joints,
                                      const std::vector<std::string>& extraColumns,
-                                     const std::vector<std::string>& comments)
-    : out_(&out), joints_(joints), extraColumns_(extraColumns) {
+                                     const std::vector<std::string>& comments, bool bodyColumn)
+    : out_(&out), joints_(joints), extraColumns_(extraColumns), bodyColumn_(bodyColumn) {
   writeHeader(comments);
 }
 
 CsvSkeletonWriter::CsvSkeletonWriter(const std::string& path, const std::vector<Joint>& joints,
                                      const std::vector<std::string>& extraColumns,
-                                     const std::vector<std::string>& comments)
+                                     const std::vector<std::string>& comments, bool bodyColumn)
     : file_(new std::ofstream(path, std::ios::out | std::ios::binary | std::ios::trunc)),
       out_(file_.get()),
       joints_(joints),
-      extraColumns_(extraColumns) {
+      extraColumns_(extraColumns),
+      bodyColumn_(bodyColumn) {
   if (!file_->is_open()) throw Error("CsvSkeletonWriter: cannot open '" + path + "' for writing");
   writeHeader(comments);
 }
@@ -73,7 +74,8 @@ void CsvSkeletonWriter::writeHeader(const std::vector<std::string>& comments) {
       throw UsageError("CsvSkeletonWriter: bad extra column name '" + c + "'");
     }
     if (isReservedColumn(c)) {
-      throw UsageError("CsvSkeletonWriter: extra column '" + c + "' clashes with a time or joint column");
+      throw UsageError("CsvSkeletonWriter: extra column '" + c +
+                       "' clashes with the time, body or a joint column");
     }
     if (std::find(extraColumns_.begin(), extraColumns_.begin() + static_cast<std::ptrdiff_t>(k), c) !=
         extraColumns_.begin() + static_cast<std::ptrdiff_t>(k)) {
@@ -82,12 +84,14 @@ void CsvSkeletonWriter::writeHeader(const std::vector<std::string>& comments) {
   }
   std::string header;
   for (const std::string& c : comments) {
-    if (hasControl(c)) throw UsageError("CsvSkeletonWriter: comment contains a control character or line break");
+    if (hasControl(c))
+      throw UsageError("CsvSkeletonWriter: comment contains a control character or line break");
     header += "# ";
     header += c;
     header += '\n';
   }
   header += "time";
+  if (bodyColumn_) header += ",body";
   for (const Joint j : joints_) {
     for (const char* axis : {"_x", "_y", "_z"}) {
       header += ',';
@@ -115,8 +119,15 @@ void CsvSkeletonWriter::write(const Skeleton& frame, const std::vector<std::stri
   // Compare the printed times, as the reader will.
   double printed = 0;
   std::from_chars(row_.data(), row_.data() + row_.size(), printed);
-  if (rows_ > 0 && printed < lastTime_) {
+  // With a body column, rows of several bodies interleave; each body's order is the consumer's.
+  if (!bodyColumn_ && rows_ > 0 && printed < lastTime_) {
     throw UsageError("CsvSkeletonWriter: time goes backwards (" + row_ + " s)");
+  }
+  if (bodyColumn_) {
+    char buffer[24];
+    const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof buffer, frame.body);
+    row_ += ',';
+    row_.append(buffer, r.ptr);
   }
   for (const Joint j : joints_) {
     const JointSample& s = frame[j];

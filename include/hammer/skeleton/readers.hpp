@@ -34,7 +34,37 @@ namespace skeleton {
 
 namespace detail {
 class LineSource;
+struct ReaderInput;
 }  // namespace detail
+
+class SkeletonReader;
+
+namespace detail {
+/** Builds the reader of a sniffed stream (openRecording's worker). */
+std::unique_ptr<SkeletonReader> openReader(ReaderInput&& input);
+}  // namespace detail
+
+/**
+ * Opens @p path with the reader its content calls for: a first
+ * non-comment line with a `time` column → CsvSkeletonReader; a first line
+ * starting with `HipCenter;` → PrecogReader (default frame period); a
+ * first line of 81 space-separated numbers → Msrc12Reader.
+ *
+ * The path "-" means stdin. The file is opened once: the format is sniffed
+ * from the bytes read into the reader's own buffer, which the reader then
+ * starts from, so stdin, a pipe or a FIFO work as well as a file. Reads
+ * return as soon as the stream has data, so a live stream gives up each
+ * line when it arrives.
+ * @throws ParseError if the file cannot be opened or matches none of them
+ */
+std::unique_ptr<SkeletonReader> openRecording(const std::string& path);
+
+/**
+ * As openRecording(const std::string&), on a stream the caller keeps alive
+ * for the reader's lifetime; @p name is used in messages.
+ * @throws ParseError if the content matches no format
+ */
+std::unique_ptr<SkeletonReader> openRecording(std::istream& in, const std::string& name);
 
 /** Longest line (without its line break) any reader accepts; longer is a ParseError. */
 constexpr std::size_t kMaxLineLength = std::size_t(1) << 20;
@@ -71,6 +101,8 @@ class SkeletonReader {
   explicit SkeletonReader(const std::string& path);
   /** Reads from @p in, which must outlive the reader; @p name is used in messages. */
   SkeletonReader(std::istream& in, const std::string& name);
+  /** Reads what openRecording() prepared. */
+  explicit SkeletonReader(detail::ReaderInput&& input);
 
   detail::LineSource& source() { return *source_; }
   [[noreturn]] void fail(std::size_t column, const std::string& message) const;
@@ -80,7 +112,7 @@ class SkeletonReader {
   std::size_t frames_ = 0;
 
  private:
-  std::unique_ptr<std::ifstream> file_;
+  std::unique_ptr<std::istream> file_;
   std::unique_ptr<detail::LineSource> source_;
 };
 
@@ -90,7 +122,15 @@ class SkeletonReader {
  * Optional leading `#` comment lines, then a header naming the columns
  * `time` and `<joint>_x,<joint>_y,<joint>_z` for any subset of joints
  * (names as jointName(), or the NITE aliases `neck` and `torso`), in any
- * order; every other column is an extra column passed through as text.
+ * order, and optionally `body` (an integer tracking id → Skeleton::body;
+ * 0 without the column); every other column is an extra column passed
+ * through as text. Without a `body` column time must not decrease from row
+ * to row; with one, rows of different bodies may interleave in any order,
+ * and ordering each body's frames is left to the consumer (live::BodyRouter
+ * does it).
+ *
+ * A malformed row throws ParseError; the row is consumed, so calling next()
+ * again goes on with the following row (a live stream loses nothing else).
  * The comment lines may hold at most kMaxLineLength bytes in total.
  * An empty triple of cells is an untracked joint. A header without rows is a
  * valid empty recording; an empty file is a ParseError.
@@ -102,6 +142,9 @@ class CsvSkeletonReader : public SkeletonReader {
   /** @throws ParseError if the header is malformed */
   CsvSkeletonReader(std::istream& in, const std::string& name);
   ~CsvSkeletonReader() override;
+
+  /** True if the header has a `body` column. */
+  bool hasBodyColumn() const { return hasBody_; }
 
   bool next(Skeleton& frame) override;
 
@@ -115,13 +158,15 @@ class CsvSkeletonReader : public SkeletonReader {
   const std::vector<std::string>& comments() const { return comments_; }
 
  private:
+  friend std::unique_ptr<SkeletonReader> detail::openReader(detail::ReaderInput&&);
+  explicit CsvSkeletonReader(detail::ReaderInput&& input);
   void readHeader();
 
-  enum class ColumnKind : unsigned char { Time, X, Y, Z, Extra };
+  enum class ColumnKind : unsigned char { Time, X, Y, Z, Extra, Body };
   struct Column {
     ColumnKind kind;
-    unsigned char joint;   // jointIndex for X/Y/Z
-    std::uint16_t extra;   // index into extraValues_ for Extra
+    unsigned char joint;  // jointIndex for X/Y/Z
+    std::uint16_t extra;  // index into extraValues_ for Extra
   };
   std::vector<Column> columns_;
   std::vector<Joint> joints_;
@@ -130,6 +175,7 @@ class CsvSkeletonReader : public SkeletonReader {
   std::vector<std::string> comments_;
   double lastTime_ = 0;
   bool anyRow_ = false;
+  bool hasBody_ = false;
 };
 
 /**
@@ -152,6 +198,9 @@ class Msrc12Reader : public SkeletonReader {
   std::int64_t lastTimeUs() const { return lastTimeUs_; }
 
  private:
+  friend std::unique_ptr<SkeletonReader> detail::openReader(detail::ReaderInput&&);
+  explicit Msrc12Reader(detail::ReaderInput&& input);
+
   std::int64_t lastTimeUs_ = 0;
   bool anyLine_ = false;
 };
@@ -176,8 +225,7 @@ class PrecogReader : public SkeletonReader {
    * @throws UsageError if framePeriod is not a positive finite number
    */
   explicit PrecogReader(const std::string& path, double framePeriod = kDefaultFramePeriod);
-  PrecogReader(std::istream& in, const std::string& name,
-               double framePeriod = kDefaultFramePeriod);
+  PrecogReader(std::istream& in, const std::string& name, double framePeriod = kDefaultFramePeriod);
   ~PrecogReader() override;
 
   bool next(Skeleton& frame) override;
@@ -185,20 +233,13 @@ class PrecogReader : public SkeletonReader {
   double framePeriod() const { return framePeriod_; }
 
  private:
+  friend std::unique_ptr<SkeletonReader> detail::openReader(detail::ReaderInput&&);
+  explicit PrecogReader(detail::ReaderInput&& input);
   void readHeader();
 
   double framePeriod_;
   std::size_t frameIndex_ = 0;
 };
-
-/**
- * Opens @p path with the reader its content calls for: a first
- * non-comment line with a `time` column → CsvSkeletonReader; a first line
- * starting with `HipCenter;` → PrecogReader (default frame period); a
- * first line of 81 space-separated numbers → Msrc12Reader.
- * @throws ParseError if the file cannot be opened or matches none of them
- */
-std::unique_ptr<SkeletonReader> openRecording(const std::string& path);
 
 /** One MSRC-12 action point. */
 struct Tag {

@@ -19,8 +19,8 @@ namespace skeleton {
  * Writes skeleton frames as CSV that CsvSkeletonReader reads back.
  *
  * Layout: one `# <comment>` line per comment, then the header
- * `time,<joint>_x,<joint>_y,<joint>_z,...[,<extra>...]`, then one row per
- * frame. Time is written in seconds with 6 decimals (µs), positions in
+ * `time[,body],<joint>_x,<joint>_y,<joint>_z,...[,<extra>...]`, then one row
+ * per frame. Time is written in seconds with 6 decimals (µs), positions in
  * metres with 6 decimals (µm); an untracked joint is three empty cells.
  * Numbers are formatted with std::to_chars, independent of the locale.
  * The header is written by the constructor, so a writer that never writes a
@@ -35,13 +35,15 @@ class CsvSkeletonWriter {
    * @param joints columns to write, in this order (no duplicates, at least one)
    * @param extraColumns names of extra text columns appended after the joints
    * @param comments lines written before the header, each prefixed with "# "
+   * @param bodyColumn write Skeleton::body in a `body` column after `time`;
+   *   rows of different bodies may then come in any time order
    * @throws UsageError for a duplicate joint, an empty joint list, an extra
    *   column named like a reserved column or containing `,`, a control
    *   character or a leading `#`, or a comment containing a line break
    */
   CsvSkeletonWriter(std::ostream& out, const std::vector<Joint>& joints,
                     const std::vector<std::string>& extraColumns = {},
-                    const std::vector<std::string>& comments = {});
+                    const std::vector<std::string>& comments = {}, bool bodyColumn = false);
 
   /**
    * Writes to the file @p path (created or truncated).
@@ -49,7 +51,7 @@ class CsvSkeletonWriter {
    */
   CsvSkeletonWriter(const std::string& path, const std::vector<Joint>& joints,
                     const std::vector<std::string>& extraColumns = {},
-                    const std::vector<std::string>& comments = {});
+                    const std::vector<std::string>& comments = {}, bool bodyColumn = false);
 
   ~CsvSkeletonWriter();
   CsvSkeletonWriter(const CsvSkeletonWriter&) = delete;
@@ -79,6 +81,7 @@ class CsvSkeletonWriter {
   std::vector<Joint> joints_;
   std::vector<std::string> extraColumns_;
   std::string row_;
+  bool bodyColumn_ = false;
   std::size_t rows_ = 0;
   double lastTime_ = 0;  // as printed in the previous row
 };
