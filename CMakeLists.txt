@@ -24,6 +24,7 @@ option(HAMMER_BUILD_EXAMPLES "Build the examples (Macarena, Nao, iCub)" ${HAMMER
 option(HAMMER_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${HAMMER_TOP_LEVEL})
 option(HAMMER_BUILD_TOOLS "Build the evaluation tool (hammer-eval)" ${HAMMER_TOP_LEVEL})
 option(HAMMER_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+option(HAMMER_BUILD_LIVE "Build hammer::live and hammer-live (streams, UDP, one model bank per body)" ON)
 option(HAMMER_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 set(HAMMER_SANITIZE "" CACHE STRING "Sanitizers to build with: empty, 'address;undefined' or 'thread'")
 
@@ -83,6 +84,10 @@ target_include_directories(hammer_skeleton PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hammer_skeleton PUBLIC hammer PRIVATE $<BUILD_INTERFACE:hammer_build_flags>)
+
+if(HAMMER_BUILD_LIVE)
+  add_subdirectory(src/live)
+endif()
 
 # -------------------------------------------------------------------- install
 include(CMakePackageConfigHelpers)
@@ -275,6 +280,11 @@ if(HAMMER_BUILD_BENCHMARKS)
   foreach(bench IN ITEMS bench_core bench_latency bench_readers)
     target_compile_options(${bench} PRIVATE ${hammer_bench_options})
   endforeach()
+endif()
+
+# hammer-live, its tests and benchmarks (needs the Macarena example's code).
+if(HAMMER_BUILD_LIVE AND HAMMER_BUILD_EXAMPLES)
+  add_subdirectory(tools/live)
 endif()
 
 # -------------------------------------------------------------------- fuzzers

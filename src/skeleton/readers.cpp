@@ -47,8 +47,12 @@ class LineSource {
     buffer_.resize(std::max(kInitialBuffer, end_));
   }
 
-  /** @return false at the end of the stream */
+  /**
+   * @return false at the end of the stream; a later call tries the stream
+   * again, so a source that has more data later (a datagram feed) goes on
+   */
   bool next(const char*& line, std::size_t& length) {
+    eof_ = false;
     for (;;) {
       char* base = buffer_.data();
       const void* nl = std::memchr(base + scan_, '\n', end_ - scan_);

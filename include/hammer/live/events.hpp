@@ -135,8 +135,11 @@ class JsonLinesSink : public EventSink {
 /** Human-readable lines: every event, lifecycle change, notice and malformed input. */
 class TextSink : public EventSink {
  public:
-  /** Writes to @p out, which must outlive the sink. */
-  explicit TextSink(std::ostream& out);
+  /**
+   * Writes to @p out, which must outlive the sink; without @p decisions,
+   * decision events are left out (detections and the rest still written).
+   */
+  explicit TextSink(std::ostream& out, bool decisions = true);
   void event(const Event& event) override;
   void bodyEntered(std::int64_t body, double time) override;
   void bodyRetired(std::int64_t body, double lastSeen, double now, RetireReason reason) override;
@@ -146,6 +149,7 @@ class TextSink : public EventSink {
 
  private:
   std::ostream& out_;
+  bool decisions_;
 };
 
 /**

@@ -207,7 +207,8 @@ class PushSource : public SkeletonSource {
  * optional `body` column gives each row's body (0 without it).
  *
  * OverflowPolicy::Block (the default here) reads on the consumer's thread:
- * nothing is lost, and a pipe makes its writer wait while HAMMER is busy.
+ * nothing is lost, and a pipe makes its writer wait while HAMMER is busy;
+ * close() then takes effect when the read under way returns.
  * OverflowPolicy::KeepLatest reads on a thread of its own into the queue,
  * so that the writer never waits; when HAMMER falls behind, the oldest
  * frames are dropped.
@@ -247,6 +248,11 @@ struct UdpOptions {
    */
   std::string header;
   SourceOptions queue;  ///< KeepLatest by default: a sender never waits
+  /**
+   * End the source after this many seconds without a datagram (counted
+   * from the last one, or from the start before the first); 0: never.
+   */
+  double idleTimeout = 0;
 };
 
 /**

@@ -1,0 +1,248 @@
+#include <hammer/live/source.hpp>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/udp.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
+
+#include <array>
+#include <cctype>
+#include <cstdlib>
+#include <cstring>
+#include <istream>
+#include <streambuf>
+#include <thread>
+
+#include <hammer/skeleton/readers.hpp>
+
+namespace HAMMER {
+namespace live {
+
+namespace {
+
+/**
+ * The stream a CsvSkeletonReader reads datagrams from: it holds one line at
+ * a time and then reports the end, which the reader takes as "no more for
+ * now" (the readers try their stream again on the next call).
+ */
+class DatagramBuf : public std::streambuf {
+ public:
+  /** Holds @p length bytes of @p data followed by a line break. */
+  void load(const char* data, std::size_t length) {
+    line_.assign(data, data + length);
+    line_.push_back('\n');
+    setg(line_.data(), line_.data(), line_.data() + line_.size());
+  }
+
+ protected:
+  int_type underflow() override {
+    return gptr() < egptr() ? traits_type::to_int_type(*gptr()) : traits_type::eof();
+  }
+  std::streamsize showmanyc() override { return egptr() - gptr(); }
+
+ private:
+  std::vector<char> line_;
+};
+
+// A header datagram starts with a column name, a row with a number.
+bool isHeader(const char* data, std::size_t length) {
+  return length > 0 && (std::isalpha(static_cast<unsigned char>(data[0])) || data[0] == '_');
+}
+
+}  // namespace
+
+std::string defaultUdpHeader() {
+  std::string header = "body,time";
+  for (const skeleton::Joint joint : skeleton::allJoints()) {
+    for (const char* axis : {"_x", "_y", "_z"}) {
+      header += ',';
+      header += skeleton::jointName(joint);
+      header += axis;
+    }
+  }
+  return header;
+}
+
+void parseUdpEndpoint(const std::string& text, UdpOptions& options) {
+  std::string host = "127.0.0.1";
+  std::string port = text;
+  if (!text.empty() && text[0] == '[') {
+    const std::size_t close = text.find(']');
+    if (close == std::string::npos || close + 1 >= text.size() || text[close + 1] != ':') {
+      throw UsageError("expected [IPv6]:PORT, not \"" + text + "\"");
+    }
+    host = text.substr(1, close - 1);
+    port = text.substr(close + 2);
+  } else {
+    const std::size_t colon = text.rfind(':');
+    if (colon != std::string::npos) {
+      if (text.find(':') != colon)
+        throw UsageError("write an IPv6 address as [ADDRESS]:PORT: \"" + text + "\"");
+      if (colon > 0) host = text.substr(0, colon);
+      port = text.substr(colon + 1);
+    }
+  }
+  char* end = nullptr;
+  const long value = std::strtol(port.c_str(), &end, 10);
+  if (port.empty() || *end != '\0' || value < 0 || value > 65535) {
+    throw UsageError("expected HOST:PORT with a port from 0 to 65535, not \"" + text + "\"");
+  }
+  options.host = host;
+  options.port = static_cast<unsigned short>(value);
+}
+
+struct UdpSource::Impl {
+  explicit Impl(const UdpOptions& o)
+      : options(o), socket(io), timer(io), queue(new PushSource("udp", o.queue)), in(&buffer) {}
+
+  void open() {
+    boost::system::error_code ec;
+    const boost::asio::ip::address address = boost::asio::ip::make_address(options.host, ec);
+    if (ec) throw SourceError("udp://" + options.host, "not a numeric IP address: " + ec.message());
+    const boost::asio::ip::udp::endpoint endpoint(address, options.port);
+    socket.open(endpoint.protocol(), ec);
+    if (!ec) socket.bind(endpoint, ec);
+    if (ec) {
+      throw SourceError("udp://" + options.host + ":" + std::to_string(options.port),
+                        "cannot bind: " + ec.message());
+    }
+    port = socket.local_endpoint().port();
+    name = (address.is_v6() ? "udp://[" + options.host + "]:" : "udp://" + options.host + ":") +
+           std::to_string(port);
+    setHeader(options.header.empty() ? defaultUdpHeader() : options.header, 0);
+  }
+
+  // A new layout; @p datagram (0: the default) names it in errors.
+  void setHeader(const std::string& header, std::uint64_t datagram) {
+    buffer.load(header.data(), header.size());
+    try {
+      std::unique_ptr<skeleton::CsvSkeletonReader> next(new skeleton::CsvSkeletonReader(in, name));
+      reader = std::move(next);
+    } catch (const ParseError& e) {
+      if (datagram == 0) throw;
+      queue->reportError(ParseError(name, datagram, e.column(), "bad header datagram: " + e.reason()));
+    }
+  }
+
+  void handle(std::size_t length) {
+    const Clock::time_point arrival = Clock::now();
+    ++datagrams;
+    const char* data = receive.data();
+    if (length > 0 && data[length - 1] == '\n') --length;
+    if (length > 0 && data[length - 1] == '\r') --length;
+    if (std::memchr(data, '\n', length) != nullptr) {
+      queue->reportError(ParseError(name, datagrams, 1, "a datagram holds one line, this one holds several"));
+      return;
+    }
+    if (isHeader(data, length)) {
+      setHeader(std::string(data, length), datagrams);
+      return;
+    }
+    buffer.load(data, length);
+    try {
+      if (reader->next(frame)) {
+        queue->push(frame, arrival);
+      } else {
+        queue->countSkipped();
+      }
+    } catch (const ParseError& e) {
+      queue->reportError(ParseError(name, datagrams, e.column(), e.reason()));
+    }
+  }
+
+  void receiveNext() {
+    socket.async_receive(
+        boost::asio::buffer(receive), [this](const boost::system::error_code& ec, std::size_t length) {
+          if (ec == boost::asio::error::operation_aborted || !socket.is_open()) return;
+          if (ec) {
+            queue->finish(std::make_exception_ptr(SourceError(name, "receive failed: " + ec.message())));
+            return;
+          }
+          handle(length);
+          armTimer();
+          receiveNext();
+        });
+  }
+
+  void armTimer() {
+    if (options.idleTimeout <= 0) return;
+    timer.expires_after(
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.idleTimeout)));
+    timer.async_wait([this](const boost::system::error_code& ec) {
+      if (ec) return;  // re-armed or cancelled
+      boost::system::error_code ignored;
+      socket.close(ignored);
+      queue->finish();
+    });
+  }
+
+  void stop() {
+    boost::asio::post(io, [this] {
+      boost::system::error_code ignored;
+      socket.close(ignored);
+      timer.cancel();
+    });
+    if (thread.joinable()) thread.join();
+  }
+
+  UdpOptions options;
+  std::string name = "udp";
+  unsigned short port = 0;
+  boost::asio::io_context io;
+  boost::asio::ip::udp::socket socket;
+  boost::asio::steady_timer timer;
+  std::unique_ptr<PushSource> queue;
+  DatagramBuf buffer;
+  std::istream in;
+  std::unique_ptr<skeleton::CsvSkeletonReader> reader;
+  std::array<char, 65536> receive{};
+  skeleton::Skeleton frame;
+  std::uint64_t datagrams = 0;
+  std::thread thread;
+};
+
+UdpSource::UdpSource(const UdpOptions& options) : impl_(new Impl(options)) {
+  impl_->open();
+  impl_->queue.reset(new PushSource(impl_->name, options.queue));
+  impl_->queue->setErrorHandler([this](const ParseError& e) { reportMalformed(e); });
+  impl_->receiveNext();
+  impl_->armTimer();
+  Impl* impl = impl_.get();
+  impl_->thread = std::thread([impl] {
+    try {
+      impl->io.run();
+    } catch (...) {
+      impl->queue->finish(std::current_exception());
+    }
+    impl->queue->finish();
+  });
+}
+
+UdpSource::~UdpSource() {
+  impl_->queue->close();
+  impl_->stop();
+}
+
+bool UdpSource::next(Frame& frame) { return impl_->queue->next(frame); }
+
+void UdpSource::close() {
+  impl_->queue->close();
+  boost::asio::post(impl_->io, [impl = impl_.get()] {
+    boost::system::error_code ignored;
+    impl->socket.close(ignored);
+    impl->timer.cancel();
+  });
+}
+
+std::string UdpSource::name() const { return impl_->name; }
+
+SourceStats UdpSource::stats() const {
+  SourceStats s = impl_->queue->stats();
+  s.malformed = malformedCount();
+  return s;
+}
+
+unsigned short UdpSource::port() const { return impl_->port; }
+
+}  // namespace live
+}  // namespace HAMMER

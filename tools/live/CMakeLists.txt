@@ -1,0 +1,11 @@
+# hammer-live (installed), the Macarena model bank it runs per body, and
+# their tests, soak and benchmarks.
+add_library(hammer_live_macarena STATIC macarena_bank.cpp)
+target_include_directories(hammer_live_macarena PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hammer_live_macarena PUBLIC hammer_live hammer_macarena_nao PRIVATE hammer_build_flags)
+
+add_executable(hammer-live main.cpp)
+target_link_libraries(hammer-live PRIVATE hammer_live_macarena hammer_build_flags)
+install(TARGETS hammer-live RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Beside the other programs, at the top of the build tree.
+set_target_properties(hammer-live PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
