@@ -11,6 +11,7 @@
 #include <dirent.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -21,6 +22,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <streambuf>
 #include <string>
@@ -740,7 +742,12 @@ TEST(SharedData, Msrc12FramesTagsAndSides) {
   const std::string dir = kSharedDir + "/msrc12";
   const std::vector<std::string> files = filesWithSuffix(dir, ".csv");
   if (files.empty()) GTEST_SKIP() << "no MSRC-12 data in " << dir;
-  ASSERT_EQ(files.size(), 18u);
+  // SOURCE.md: twelve subjects, one recording of each of G1, G4, G6, G8, G9, G10.
+  ASSERT_EQ(files.size(), 72u);
+  std::set<std::string> subjects;
+  for (const std::string& path : files) subjects.insert(path.substr(path.rfind("_p") + 2, 2));
+  EXPECT_EQ(subjects,
+            (std::set<std::string>{"02", "04", "05", "06", "07", "09", "10", "11", "12", "13", "14", "28"}));
   std::size_t lines = 0;
   std::size_t frames = 0;
   std::size_t skipped = 0;
@@ -790,10 +797,10 @@ TEST(SharedData, Msrc12FramesTagsAndSides) {
     }
     tagCount += tags.size();
   }
-  EXPECT_EQ(lines, 16919u);  // SOURCE.md: 16,919 frames including untracked ones
-  EXPECT_EQ(frames + skipped, 16919u);
-  EXPECT_GT(frames, 16000u);
-  EXPECT_EQ(tagCount, 181u);  // SOURCE.md: 181 action points
+  EXPECT_EQ(lines, 93709u);  // SOURCE.md: 93,709 frames including untracked ones
+  EXPECT_EQ(frames + skipped, 93709u);
+  EXPECT_EQ(skipped, 4610u);  // lines whose joints are all untracked (w = 0)
+  EXPECT_EQ(tagCount, 743u);  // SOURCE.md: 743 action points
   // One tracked frame (P1_1_1_p28.csv line 1085) has w = 1 but hips and spine
   // at (0,0,0): the reader marks those joints untracked and the arm-hip angle
   // falls back to the head -> shoulder_center direction.

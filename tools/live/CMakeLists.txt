@@ -7,5 +7,3 @@ target_link_libraries(hammer_live_macarena PUBLIC hammer_live hammer_macarena_na
 add_executable(hammer-live main.cpp)
 target_link_libraries(hammer-live PRIVATE hammer_live_macarena hammer_build_flags)
 install(TARGETS hammer-live RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# Beside the other programs, at the top of the build tree.
-set_target_properties(hammer-live PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
