@@ -96,3 +96,8 @@ add_test(NAME package_consumer
     --test-command consumer)
 set_tests_properties(package_install PROPERTIES FIXTURES_SETUP hammer_package LABELS package)
 set_tests_properties(package_consumer PROPERTIES FIXTURES_REQUIRED hammer_package LABELS package)
+
+# ------------------------------------------------------------------ live
+if(TARGET hammer_live)
+  hammer_add_test(test_live SOURCES test_live.cpp LIBS hammer_live LABELS "live;concurrency")
+endif()

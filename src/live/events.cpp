@@ -217,7 +217,8 @@ double LatencyRecorder::percentile(double q) const {
   std::uint64_t seen = 0;
   for (std::size_t b = 0; b < kBuckets; ++b) {
     seen += histogram_[b];
-    if (seen >= rank) return static_cast<double>(b + 1) * 1e-6;
+    // The bucket's upper edge, but never more than the largest latency seen.
+    if (seen >= rank) return std::min(static_cast<double>(b + 1) * 1e-6, max_);
   }
   return max_;
 }

@@ -116,14 +116,22 @@ bool parse(int argc, char** argv, Options& o) {
     const std::string arg = argv[i];
     if (i + 1 >= argc) return false;
     const unsigned long long v = std::strtoull(argv[++i], nullptr, 10);
-    if (arg == "--steps") o.steps = v;
-    else if (arg == "--pairs") o.pairs = static_cast<std::size_t>(v);
-    else if (arg == "--faulty") o.faulty = static_cast<std::size_t>(v);
-    else if (arg == "--threads") o.threads = static_cast<std::size_t>(v);
-    else if (arg == "--warmup") o.warmup = v;
-    else if (arg == "--sample") o.sample = v;
-    else if (arg == "--max-growth-kib") o.maxGrowthKiB = static_cast<std::size_t>(v);
-    else return false;
+    if (arg == "--steps")
+      o.steps = v;
+    else if (arg == "--pairs")
+      o.pairs = static_cast<std::size_t>(v);
+    else if (arg == "--faulty")
+      o.faulty = static_cast<std::size_t>(v);
+    else if (arg == "--threads")
+      o.threads = static_cast<std::size_t>(v);
+    else if (arg == "--warmup")
+      o.warmup = v;
+    else if (arg == "--sample")
+      o.sample = v;
+    else if (arg == "--max-growth-kib")
+      o.maxGrowthKiB = static_cast<std::size_t>(v);
+    else
+      return false;
   }
   return o.pairs > 0 && o.faulty <= o.pairs && o.sample > 0 && o.warmup < o.steps;
 }
@@ -134,12 +142,21 @@ constexpr std::uint64_t kWaitEvery = 1000;
 
 }  // namespace
 
+const char* const kUsage =
+    "usage: hammer_soak [--steps N] [--pairs P] [--faulty F] [--threads T] [--warmup W] "
+    "[--sample S] [--max-growth-kib K] [--help]\n"
+    "exit status: 0 if memory stayed flat after warm-up, 1 if it grew, 2 on bad arguments\n";
+
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+  }
   Options o;
   if (!parse(argc, argv, o)) {
-    std::fprintf(stderr,
-                 "usage: hammer_soak [--steps N] [--pairs P] [--faulty F] [--threads T] [--warmup W] "
-                 "[--sample S] [--max-growth-kib K]\n");
+    std::fputs(kUsage, stderr);
     return 2;
   }
 
@@ -230,7 +247,7 @@ int main(int argc, char** argv) {
   const bool memoryOk = growth <= o.maxGrowthKiB;
   const bool errorsOk = reported.load() == expectedErrors && core.completedSteps() == o.steps;
   std::printf("result: %s\n", memoryOk && errorsOk ? "PASS (memory flat after warm-up)"
-                              : !memoryOk         ? "FAIL (memory grew after warm-up)"
-                                                  : "FAIL (errors or steps miscounted)");
+                              : !memoryOk          ? "FAIL (memory grew after warm-up)"
+                                                   : "FAIL (errors or steps miscounted)");
   return memoryOk && errorsOk ? 0 : 1;
 }

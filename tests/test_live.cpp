@@ -1,0 +1,369 @@
+// Tests of hammer::live without a recogniser: the queue of PushSource,
+// RecordingSource on files and FIFOs, UdpSource on a real socket, the
+// router's body lifecycle, and the JSON-lines sink. Every recording here is
+// synthetic, written by the test.
+
+#include <hammer/live/events.hpp>
+#include <hammer/live/router.hpp>
+#include <hammer/live/source.hpp>
+
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/udp.hpp>
+
+#include <fstream>
+#include <future>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace HAMMER {
+namespace live {
+namespace {
+
+skeleton::Skeleton frameOf(std::int64_t body, double time) {
+  skeleton::Skeleton s;
+  s.body = body;
+  s.time = time;
+  s.set(skeleton::Joint::Head, skeleton::Vector3(0, 1, 2));
+  return s;
+}
+
+std::string tempPath(const std::string& name) {
+  return ::testing::TempDir() + "hammer_live_" + std::to_string(::getpid()) + "_" + name;
+}
+
+// ---------------------------------------------------------------- PushSource
+
+TEST(PushSource, KeepLatestDropsTheOldestFrame) {
+  SourceOptions options;
+  options.capacity = 3;
+  options.overflow = OverflowPolicy::KeepLatest;
+  PushSource source("test", options);
+  for (int i = 0; i < 5; ++i) EXPECT_TRUE(source.push(frameOf(0, i)));
+  source.finish();
+  EXPECT_FALSE(source.push(frameOf(0, 9)));
+  std::vector<double> times;
+  Frame f;
+  while (source.next(f)) times.push_back(f.skeleton.time);
+  EXPECT_EQ(times, (std::vector<double>{2, 3, 4}));
+  EXPECT_EQ(source.stats().dropped, 2u);
+  EXPECT_EQ(source.stats().frames, 3u);
+  EXPECT_THROW(PushSource("bad", SourceOptions{0, OverflowPolicy::Block}), UsageError);
+}
+
+TEST(PushSource, BlockWaitsForRoomAndLosesNothing) {
+  SourceOptions options;
+  options.capacity = 2;
+  options.overflow = OverflowPolicy::Block;
+  PushSource source("test", options);
+  std::thread producer([&] {
+    for (int i = 0; i < 100; ++i) source.push(frameOf(i % 3, i));
+    source.finish();
+  });
+  std::vector<double> times;
+  Frame f;
+  while (source.next(f)) times.push_back(f.skeleton.time);
+  producer.join();
+  ASSERT_EQ(times.size(), 100u);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(times[static_cast<std::size_t>(i)], i);
+  EXPECT_EQ(source.stats().dropped, 0u);
+}
+
+TEST(PushSource, ErrorsComeOutInStreamOrderOnTheConsumersThread) {
+  PushSource source("test");
+  std::vector<std::string> seen;
+  const std::thread::id consumer = std::this_thread::get_id();
+  source.setErrorHandler([&](const ParseError& e) {
+    EXPECT_EQ(std::this_thread::get_id(), consumer);
+    seen.push_back("error line " + std::to_string(e.line()));
+  });
+  std::thread producer([&] {
+    source.push(frameOf(1, 0.0));
+    source.reportError(ParseError("test", 2, 1, "bad"));
+    source.push(frameOf(1, 0.1));
+    source.finish(std::make_exception_ptr(SourceError("test", "gone")));
+  });
+  Frame f;
+  try {
+    while (source.next(f)) seen.push_back("frame " + std::to_string(f.sequence));
+    ADD_FAILURE() << "the producer's error must reach the consumer";
+  } catch (const SourceError& e) {
+    EXPECT_EQ(e.reason(), "gone");
+  }
+  producer.join();
+  EXPECT_EQ(seen, (std::vector<std::string>{"frame 1", "error line 2", "frame 2"}));
+  EXPECT_EQ(source.stats().malformed, 1u);
+}
+
+TEST(PushSource, CloseWakesAWaitingConsumer) {
+  PushSource source("test");
+  std::promise<bool> result;
+  std::thread consumer([&] {
+    Frame f;
+    result.set_value(source.next(f));
+  });
+  source.close();
+  EXPECT_FALSE(result.get_future().get());
+  consumer.join();
+}
+
+// ---------------------------------------------------------------- RecordingSource
+
+const char* const kRows =
+    "# SYNTHETIC recording written by test_live\n"
+    "time,body,head_x,head_y,head_z\n"
+    "0.0,1,0,1,2\n"
+    "0.0,2,0,1,2\n"
+    "0.1,1,0,oops,2\n"
+    "0.1,2,0,1,2\n"
+    "0.2,1,0,1,2\n";
+
+TEST(RecordingSource, ReportsAMalformedLineWithItsNumberAndGoesOn) {
+  const std::string path = tempPath("rows.csv");
+  std::ofstream(path) << kRows;
+  RecordingSource source(path);
+  EXPECT_EQ(source.comments().size(), 1u);
+  std::vector<std::size_t> badLines;
+  source.setErrorHandler([&](const ParseError& e) {
+    badLines.push_back(e.line());
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.column(), 9u);  // the y cell
+  });
+  std::vector<std::pair<std::int64_t, double>> frames;
+  Frame f;
+  while (source.next(f)) frames.emplace_back(f.skeleton.body, f.skeleton.time);
+  EXPECT_EQ(badLines, (std::vector<std::size_t>{5}));
+  const std::vector<std::pair<std::int64_t, double>> expected = {{1, 0.0}, {2, 0.0}, {2, 0.1}, {1, 0.2}};
+  EXPECT_EQ(frames, expected);
+  EXPECT_EQ(source.stats().malformed, 1u);
+  EXPECT_EQ(source.stats().frames, 4u);
+  EXPECT_THROW(RecordingSource(tempPath("missing.csv")), ParseError);
+}
+
+TEST(RecordingSource, ReadsAFifoOnItsOwnThreadWithKeepLatest) {
+  const std::string path = tempPath("fifo");
+  ::unlink(path.c_str());
+  ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+  std::thread writer([&] {
+    std::ofstream out(path);
+    out << kRows << std::flush;
+  });
+  SourceOptions options;
+  options.overflow = OverflowPolicy::KeepLatest;
+  std::size_t frames = 0;
+  {
+    RecordingSource source(path, options);
+    std::size_t errors = 0;
+    source.setErrorHandler([&](const ParseError& e) {
+      ++errors;
+      EXPECT_EQ(e.line(), 5u);
+    });
+    Frame f;
+    while (source.next(f)) ++frames;
+    EXPECT_EQ(errors, 1u);
+  }
+  writer.join();
+  EXPECT_EQ(frames, 4u);
+  ::unlink(path.c_str());
+}
+
+// ---------------------------------------------------------------- UdpSource
+
+TEST(UdpEndpoint, ParsesHostAndPort) {
+  UdpOptions o;
+  parseUdpEndpoint("0.0.0.0:7001", o);
+  EXPECT_EQ(o.host, "0.0.0.0");
+  EXPECT_EQ(o.port, 7001);
+  parseUdpEndpoint(":7002", o);
+  EXPECT_EQ(o.host, "127.0.0.1");
+  parseUdpEndpoint("7003", o);
+  EXPECT_EQ(o.port, 7003);
+  parseUdpEndpoint("[::1]:7004", o);
+  EXPECT_EQ(o.host, "::1");
+  EXPECT_THROW(parseUdpEndpoint("host:99999", o), UsageError);
+  EXPECT_THROW(parseUdpEndpoint("host:", o), UsageError);
+  EXPECT_THROW(parseUdpEndpoint("::1:80", o), UsageError);
+}
+
+TEST(UdpSource, ReceivesRowsHeadersAndReportsBadDatagrams) {
+  UdpOptions options;
+  options.port = 0;  // a free port
+  options.queue.overflow = OverflowPolicy::Block;
+  UdpSource source(options);
+  ASSERT_NE(source.port(), 0);
+  EXPECT_NE(source.name().find("udp://127.0.0.1:"), std::string::npos);
+  std::vector<std::size_t> bad;
+  source.setErrorHandler([&](const ParseError& e) { bad.push_back(e.line()); });
+
+  boost::asio::io_context io;
+  boost::asio::ip::udp::socket sender(io, boost::asio::ip::udp::v4());
+  const boost::asio::ip::udp::endpoint to(boost::asio::ip::make_address("127.0.0.1"), source.port());
+  // Datagram 1 uses the default layout (body, time, every joint).
+  std::string first = "5,0.25";
+  for (std::size_t j = 0; j < skeleton::kJointCount; ++j) first += j == 0 ? ",0.1,0.2,0.3" : ",,,";
+  const std::vector<std::string> datagrams = {
+      first,                             // 1: default layout, body 5
+      "time,body,head_x,head_y,head_z",  // 2: a header of the sender's own
+      "0.5,7,1,2,3\n",                   // 3
+      "0.6,7,1,x,3",                     // 4: malformed
+      "0.7,7,1,2,3\n0.8,7,1,2,3",        // 5: two lines
+      "0.9,8,1,2,3"};                    // 6
+  for (const std::string& d : datagrams) sender.send_to(boost::asio::buffer(d), to);
+
+  std::vector<std::pair<std::int64_t, double>> frames;
+  Frame f;
+  while (frames.size() < 3 && source.next(f)) frames.emplace_back(f.skeleton.body, f.skeleton.time);
+  const std::vector<std::pair<std::int64_t, double>> expected = {{5, 0.25}, {7, 0.5}, {8, 0.9}};
+  EXPECT_EQ(frames, expected);
+  EXPECT_EQ(bad, (std::vector<std::size_t>{4, 5}));
+  source.close();
+  EXPECT_FALSE(source.next(f));
+}
+
+TEST(UdpSource, EndsAfterTheIdleTimeout) {
+  UdpOptions options;
+  options.port = 0;
+  options.idleTimeout = 0.05;
+  UdpSource source(options);
+  Frame f;
+  EXPECT_FALSE(source.next(f));
+}
+
+TEST(UdpSource, AnAddressThatCannotBeBoundIsASourceError) {
+  UdpOptions options;
+  options.host = "not-an-address";
+  EXPECT_THROW(UdpSource{options}, SourceError);
+  options.host = "192.0.2.1";  // TEST-NET-1: not an address of this machine
+  EXPECT_THROW(UdpSource{options}, SourceError);
+}
+
+// ---------------------------------------------------------------- BodyRouter
+
+// Records what it is given; throws on a frame at time 3.
+class RecordingBank : public BodyBank {
+ public:
+  RecordingBank(std::int64_t body, std::map<std::int64_t, std::vector<double>>& log)
+      : body_(body), log_(log) {}
+  void frame(const Frame& frame, EventSink& sink) override {
+    if (frame.skeleton.time == 3.0) throw Error("unusable frame");
+    log_[body_].push_back(frame.skeleton.time);
+    Event e;
+    e.body = body_;
+    e.time = frame.skeleton.time;
+    e.label = "seen";
+    e.arrival = frame.arrival;
+    sink.event(e);
+  }
+
+ private:
+  std::int64_t body_;
+  std::map<std::int64_t, std::vector<double>>& log_;
+};
+
+class LogSink : public EventSink {
+ public:
+  void event(const Event& e) override { lines.push_back("event " + std::to_string(e.body)); }
+  void bodyEntered(std::int64_t body, double) override { lines.push_back("enter " + std::to_string(body)); }
+  void bodyRetired(std::int64_t body, double, double, RetireReason reason) override {
+    lines.push_back("retire " + std::to_string(body) + " " + toString(reason));
+  }
+  void notice(const std::string& message) override { notices.push_back(message); }
+  std::vector<std::string> lines;
+  std::vector<std::string> notices;
+};
+
+TEST(BodyRouter, OneBankPerBodyAbsenceAndCapacity) {
+  std::map<std::int64_t, std::vector<double>> log;
+  LogSink sink;
+  RouterOptions options;
+  options.absence = 1.0;
+  options.maxBodies = 2;
+  BodyRouter router(
+      [&](std::int64_t body) { return std::unique_ptr<BodyBank>(new RecordingBank(body, log)); }, sink,
+      options);
+  Frame f;
+  const auto push = [&](std::int64_t body, double time) {
+    f.skeleton = frameOf(body, time);
+    router.push(f);
+  };
+  push(1, 0.0);
+  push(2, 0.1);
+  push(1, 0.5);
+  push(3, 0.6);   // at the cap: body 2 (last seen 0.1) is absent longest
+  push(1, 0.45);  // older than body 1's previous frame: ignored
+  push(3, 1.0);
+  push(1, 1.4);
+  push(1, 2.3);  // body 3 is absent for more than 1 s
+  push(1, 3.0);  // the bank throws: reported, the router goes on
+  push(1, 3.1);
+  EXPECT_EQ(router.bodies(), 1u);
+  router.finish();
+  EXPECT_EQ(log[1], (std::vector<double>{0.0, 0.5, 1.4, 2.3, 3.1}));
+  EXPECT_EQ(log[2], (std::vector<double>{0.1}));
+  EXPECT_EQ(log[3], (std::vector<double>{0.6, 1.0}));
+  const std::vector<std::string> expected = {
+      "enter 1", "event 1", "enter 2", "event 2",         "event 1", "retire 2 capacity", "enter 3",
+      "event 3", "event 3", "event 1", "retire 3 absent", "event 1", "event 1",           "retire 1 end"};
+  EXPECT_EQ(sink.lines, expected);
+  ASSERT_EQ(sink.notices.size(), 3u);
+  EXPECT_NE(sink.notices[0].find("retiring body 2"), std::string::npos) << sink.notices[0];
+  EXPECT_NE(sink.notices[1].find("older"), std::string::npos);
+  EXPECT_NE(sink.notices[2].find("unusable frame"), std::string::npos);
+  const RouterStats s = router.stats();
+  EXPECT_EQ(s.created, 3u);
+  EXPECT_EQ(s.retired, 3u);
+  EXPECT_EQ(s.capacity, 1u);
+  EXPECT_EQ(s.outOfOrder, 1u);
+  EXPECT_EQ(s.failed, 1u);
+  EXPECT_THROW(BodyRouter(nullptr, sink), UsageError);
+}
+
+// ---------------------------------------------------------------- sinks
+
+TEST(JsonLinesSink, WritesTheSchemaFields) {
+  Event e;
+  e.kind = EventKind::Detection;
+  e.body = 42;
+  e.time = 10.5;
+  e.startTime = 1.0;
+  e.label = "mac\"arena";
+  e.confidence = 0.75;
+  e.index = 3;
+  e.arrival = Clock::now();
+  e.text.emplace_back("left", "to_hip");
+  e.numbers.emplace_back("score", 2.5);
+  std::ostringstream out;
+  JsonLinesSink sink(out);
+  sink.event(e);
+  const std::string line = out.str();
+  EXPECT_EQ(line.rfind("{\"body\":42,\"time\":10.500000,\"kind\":\"detection\",\"label\":\"mac\\\"arena\","
+                       "\"confidence\":0.7500,\"start\":1.000000,\"index\":3,\"latency_ms\":",
+                       0),
+            0u)
+      << line;
+  EXPECT_NE(line.find(",\"left\":\"to_hip\",\"score\":2.5}\n"), std::string::npos) << line;
+  EXPECT_EQ(std::count(line.begin(), line.end(), '\n'), 1);
+}
+
+TEST(LatencyRecorder, PercentilesOfRecordedLatencies) {
+  LatencyRecorder r;
+  EXPECT_EQ(r.percentile(0.5), 0.0);
+  for (int i = 1; i <= 100; ++i) r.record(i * 1e-5);  // 10 µs to 1 ms
+  EXPECT_EQ(r.count(), 100u);
+  EXPECT_NEAR(r.percentile(0.5), 0.5e-3, 2e-6);
+  EXPECT_NEAR(r.percentile(0.99), 0.99e-3, 2e-6);
+  EXPECT_NEAR(r.max(), 1e-3, 1e-12);
+  r.record(1.0);  // beyond the histogram
+  EXPECT_NEAR(r.percentile(1.0), 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace live
+}  // namespace HAMMER
