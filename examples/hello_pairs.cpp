@@ -63,7 +63,16 @@ double closeness(const std::string&, const State& actual, const State& predicted
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc > 1) {
+    const std::string arg = argv[1];
+    const bool help = arg == "--help" || arg == "-h";
+    std::fputs(
+        "usage: hammer_hello [--help]\n"
+        "  runs two pairs for a few steps and prints their confidences; takes no arguments\n",
+        help ? stdout : stderr);
+    return help ? 0 : 2;
+  }
   CoreOptions options;
   options.threads = 2;
   Core::Ptr core = Core::make(options);

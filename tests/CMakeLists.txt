@@ -101,3 +101,20 @@ set_tests_properties(package_consumer PROPERTIES FIXTURES_REQUIRED hammer_packag
 if(TARGET hammer_live)
   hammer_add_test(test_live SOURCES test_live.cpp LIBS hammer_live LABELS "live;concurrency")
 endif()
+if(TARGET hammer-live)
+  hammer_add_test(test_live_macarena SOURCES test_live_macarena.cpp LIBS hammer_live_macarena LABELS "live;macarena")
+  target_compile_definitions(test_live_macarena PRIVATE HAMMER_LIVE="$<TARGET_FILE:hammer-live>")
+  add_dependencies(test_live_macarena hammer-live)
+endif()
+
+# ------------------------------------------------------------ --help
+# Every program prints its usage and exits 0.
+foreach(program IN ITEMS hammer_hello hammer_nao_macarena hammer_icub_macarena hammer_generate_recording
+                         hammer-eval hammer_soak hammer-live hammer_live_soak)
+  if(TARGET ${program})
+    # Both the exit status (0) and the text: the shell fails if either does.
+    add_test(NAME help_${program}
+      COMMAND sh -c "out=$(\"$0\" --help) && printf '%s' \"$out\" | grep -q 'usage: '" $<TARGET_FILE:${program}>)
+    set_tests_properties(help_${program} PROPERTIES LABELS cli)
+  endif()
+endforeach()
