@@ -105,6 +105,10 @@ if(TARGET hammer-live)
   hammer_add_test(test_live_macarena SOURCES test_live_macarena.cpp LIBS hammer_live_macarena LABELS "live;macarena")
   target_compile_definitions(test_live_macarena PRIVATE HAMMER_LIVE="$<TARGET_FILE:hammer-live>")
   add_dependencies(test_live_macarena hammer-live)
+  # A short soak (6 simulated minutes, 4 people coming and going, under a
+  # second); the full hour is in docs/live.md.
+  add_test(NAME live_soak COMMAND hammer_live_soak --minutes 6 --warmup-minutes 2)
+  set_tests_properties(live_soak PROPERTIES LABELS "live;reliability")
 endif()
 
 # ------------------------------------------------------------ --help
