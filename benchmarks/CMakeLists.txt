@@ -20,3 +20,10 @@ target_compile_definitions(bench_readers PRIVATE HAMMER_SHARED_DATA_DIR="${HAMME
 foreach(bench IN ITEMS bench_core bench_latency bench_readers)
   target_compile_options(${bench} PRIVATE ${hammer_bench_options})
 endforeach()
+
+# The live pipeline with four people (needs hammer-live's Macarena bank).
+if(TARGET hammer_live_macarena)
+  add_executable(bench_live bench_live.cpp)
+  target_link_libraries(bench_live PRIVATE hammer_live_macarena benchmark::benchmark hammer_build_flags)
+  target_compile_options(bench_live PRIVATE ${hammer_bench_options})
+endif()

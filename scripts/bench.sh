@@ -14,12 +14,14 @@ if [ ! -x "$build/bench_core" ]; then
   source "$root/scripts/deps.sh"
   hammer_ensure_packages "${HAMMER_BUILD_PACKAGES[@]}"
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHAMMER_BUILD_BENCHMARKS=ON >/dev/null
-  cmake --build "$build" -j"$(nproc)" --target bench_core bench_latency bench_readers
+  cmake --build "$build" -j"$(nproc)" --target bench_core bench_latency bench_readers bench_live
 fi
 
 if [ "$mode" = "--short" ]; then
   args=(--benchmark_min_time=0.01)
   latency=(--gap_samples=100)
+  # Three simulated minutes instead of the hour.
+  export HAMMER_SOAK_MINUTES=3
 else
   # Medians of 5 repetitions, interleaved in random order, so that a slow
   # spell of the machine spreads over every variant instead of one.
@@ -30,3 +32,4 @@ fi
 "$build/bench_core" "${args[@]}"
 "$build/bench_latency" "${latency[@]}" "${args[@]}"
 "$build/bench_readers" "${args[@]}"
+if [ -x "$build/bench_live" ]; then "$build/bench_live" "${args[@]}"; fi
