@@ -109,6 +109,10 @@ if(TARGET hammer-live)
   # second); the full hour is in docs/live.md.
   add_test(NAME live_soak COMMAND hammer_live_soak --minutes 6 --warmup-minutes 2)
   set_tests_properties(live_soak PROPERTIES LABELS "live;reliability")
+  add_test(NAME live_python_sender
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/live_python_sender.sh $<TARGET_FILE:hammer-live>
+      ${PROJECT_SOURCE_DIR}/tools/live/udp_sender.py ${PROJECT_SOURCE_DIR}/examples/data/macarena_synthetic.csv)
+  set_tests_properties(live_python_sender PROPERTIES LABELS live SKIP_RETURN_CODE 77)
 endif()
 
 # ------------------------------------------------------------ --help

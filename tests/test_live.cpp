@@ -227,13 +227,21 @@ TEST(UdpSource, ReceivesRowsHeadersAndReportsBadDatagrams) {
   EXPECT_FALSE(source.next(f));
 }
 
-TEST(UdpSource, EndsAfterTheIdleTimeout) {
+TEST(UdpSource, EndsAfterTheIdleTimeoutOnceDatagramsCame) {
   UdpOptions options;
   options.port = 0;
   options.idleTimeout = 0.05;
   UdpSource source(options);
+  boost::asio::io_context io;
+  boost::asio::ip::udp::socket sender(io, boost::asio::ip::udp::v4());
+  sender.send_to(boost::asio::buffer(std::string("time,head_x,head_y,head_z")),
+                 boost::asio::ip::udp::endpoint(boost::asio::ip::make_address("127.0.0.1"), source.port()));
+  sender.send_to(boost::asio::buffer(std::string("1.5,0,1,2")),
+                 boost::asio::ip::udp::endpoint(boost::asio::ip::make_address("127.0.0.1"), source.port()));
   Frame f;
-  EXPECT_FALSE(source.next(f));
+  ASSERT_TRUE(source.next(f));
+  EXPECT_EQ(f.skeleton.time, 1.5);
+  EXPECT_FALSE(source.next(f));  // 50 ms later
 }
 
 TEST(UdpSource, AnAddressThatCannotBeBoundIsASourceError) {

@@ -205,8 +205,9 @@ UdpSource::UdpSource(const UdpOptions& options) : impl_(new Impl(options)) {
   impl_->open();
   impl_->queue.reset(new PushSource(impl_->name, options.queue));
   impl_->queue->setErrorHandler([this](const ParseError& e) { reportMalformed(e); });
+  // The idle timer starts with the first datagram: a sender that starts
+  // late is not mistaken for one that has stopped.
   impl_->receiveNext();
-  impl_->armTimer();
   Impl* impl = impl_.get();
   impl_->thread = std::thread([impl] {
     try {

@@ -61,7 +61,7 @@ const char* const kUsage =
     "  --queue N           frames queued between the reader and the recogniser (default 1024)\n"
     "  --overflow POLICY   keep-latest (drop the oldest queued frame; default for --udp) or block\n"
     "                      (lossless, default for SOURCE: a pipe then waits for HAMMER)\n"
-    "  --idle SECONDS      with --udp: stop after this long without a datagram (default: never)\n"
+    "  --idle SECONDS      with --udp: stop this long after the last datagram (default: never)\n"
     "  --quiet             print detections, people entering and leaving, and the summary only\n"
     "  --help              print this help and exit\n"
     "exit status: 0 when the source ended or was interrupted, 1 if it failed, 2 on a usage error\n";

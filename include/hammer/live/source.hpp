@@ -249,8 +249,8 @@ struct UdpOptions {
   std::string header;
   SourceOptions queue;  ///< KeepLatest by default: a sender never waits
   /**
-   * End the source after this many seconds without a datagram (counted
-   * from the last one, or from the start before the first); 0: never.
+   * End the source after this many seconds without a datagram, counted
+   * from the last one (a source that never received one waits); 0: never.
    */
   double idleTimeout = 0;
 };
