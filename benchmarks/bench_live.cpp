@@ -314,7 +314,11 @@ void BM_CorePerBody(benchmark::State& state) {
 }
 BENCHMARK(BM_CorePerBody)->Name("live/arrangement/core_per_body")->Unit(benchmark::kMicrosecond);
 
-void BM_PairsInOneCore(benchmark::State& state) {
+// One Core of every person's pairs, stepped @p stepsPerTick times per tick:
+// once when the tracker batches everyone's frames into one State, or once
+// per person when frames arrive one by one (the whole Core runs for one
+// person's new angles).
+void BM_PairsInOneCore(benchmark::State& state, std::size_t stepsPerTick) {
   Core::Ptr core = Core::make(singleThread());
   core->setConfidenceFunction(macarena::makeMacarenaConfidence());
   for (std::size_t k = 0; k < kBodies; ++k) registerPerson(*core, k);
@@ -327,36 +331,16 @@ void BM_PairsInOneCore(benchmark::State& state) {
   }
   std::uint64_t tick = 0;
   for (auto _ : state) {
-    core->step(states[tick % ticks]);
+    for (std::size_t k = 0; k < stepsPerTick; ++k) core->step(states[tick % ticks]);
     ++tick;
   }
   state.SetItemsProcessed(static_cast<int64_t>(tick * kBodies));
   state.counters["pairs"] = static_cast<double>(core->pairCount());
 }
-BENCHMARK(BM_PairsInOneCore)->Name("live/arrangement/pairs_in_one_core")->Unit(benchmark::kMicrosecond);
-
-// One Core of every person's pairs, stepped at each person's frame as frames
-// arrive one by one (the whole Core runs for one person's new angles).
-void BM_PairsInOneCorePerFrame(benchmark::State& state) {
-  Core::Ptr core = Core::make(singleThread());
-  core->setConfidenceFunction(macarena::makeMacarenaConfidence());
-  for (std::size_t k = 0; k < kBodies; ++k) registerPerson(*core, k);
-  const std::uint64_t ticks = 300;
-  std::vector<State::Ptr> states;
-  for (std::uint64_t t = 0; t < ticks; ++t) {
-    State::Ptr s = State::make();
-    for (std::size_t k = 0; k < kBodies; ++k) putPerson(*s, k, t);
-    states.push_back(s);
-  }
-  std::uint64_t tick = 0;
-  for (auto _ : state) {
-    for (std::size_t k = 0; k < kBodies; ++k) core->step(states[tick % ticks]);
-    ++tick;
-  }
-  state.SetItemsProcessed(static_cast<int64_t>(tick * kBodies));
-  state.counters["pairs"] = static_cast<double>(core->pairCount());
-}
-BENCHMARK(BM_PairsInOneCorePerFrame)
+BENCHMARK_CAPTURE(BM_PairsInOneCore, batched, std::size_t(1))
+    ->Name("live/arrangement/pairs_in_one_core")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PairsInOneCore, per_frame, kBodies)
     ->Name("live/arrangement/pairs_in_one_core_per_frame")
     ->Unit(benchmark::kMicrosecond);
 
