@@ -78,11 +78,37 @@ void PushSource::reportError(const ParseError& error) {
   ready_.notify_one();
 }
 
+namespace {
+
+// A function that throws a copy of @p error's exception, made now.
+std::function<void()> thrower(const std::exception_ptr& error) {
+  if (!error) return std::function<void()>();
+  try {
+    std::rethrow_exception(error);
+  } catch (const ParseError& e) {
+    return [e] { throw e; };
+  } catch (const SourceError& e) {
+    return [e] { throw e; };
+  } catch (const UsageError& e) {
+    return [e] { throw e; };
+  } catch (const Error& e) {
+    return [e] { throw e; };
+  } catch (const std::exception& e) {
+    const std::string message = e.what();
+    return [message] { throw Error(message); };
+  } catch (...) {
+    return [] { throw Error("the source failed with an unknown exception"); };
+  }
+}
+
+}  // namespace
+
 void PushSource::finish(std::exception_ptr error) {
+  std::function<void()> throwError = thrower(error);
   std::lock_guard<std::mutex> lock(mutex_);
   if (finished_) return;
   finished_ = true;
-  error_ = error;
+  throwError_ = std::move(throwError);
   ready_.notify_all();
   room_.notify_all();
 }
@@ -104,10 +130,10 @@ bool PushSource::next(Frame& frame) {
       if (closed_) return false;
       if (queue_.empty()) {
         // Finished and drained: a producer's fatal error is the consumer's.
-        if (error_) {
-          const std::exception_ptr e = error_;
-          error_ = std::exception_ptr();
-          std::rethrow_exception(e);
+        if (throwError_) {
+          const std::function<void()> throwError = std::move(throwError_);
+          throwError_ = std::function<void()>();
+          throwError();
         }
         return false;
       }

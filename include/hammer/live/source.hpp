@@ -165,8 +165,11 @@ class PushSource : public SkeletonSource {
 
   /**
    * The producer is done: next() returns the queued frames, then false.
-   * @p error, if set, is rethrown by next() after the queued frames (a
-   * producer that failed for good).
+   * @p error, if set, is thrown by next() after the queued frames (a
+   * producer that failed for good), as a copy made here of its type
+   * (ParseError, SourceError, UsageError, Error; anything else becomes an
+   * Error with its message), so that no exception object is shared between
+   * the producer's thread and the consumer's.
    */
   void finish(std::exception_ptr error = std::exception_ptr());
 
@@ -197,7 +200,7 @@ class PushSource : public SkeletonSource {
   std::uint64_t skipped_ = 0;
   bool finished_ = false;
   bool closed_ = false;
-  std::exception_ptr error_;
+  std::function<void()> throwError_;  // throws the copy of finish()'s error
 };
 
 /**
