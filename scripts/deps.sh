@@ -17,8 +17,9 @@ hammer_ensure_packages() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
 }
 
-# What building the library, the examples and the tests needs.
+# What building the library, the examples and the tests needs (python3: the
+# UDP sender of docs/live.md, run by the test live_python_sender).
 HAMMER_BUILD_PACKAGES=(g++ cmake ninja-build libboost-dev libboost-thread-dev libgtest-dev libgmock-dev
-  libbenchmark-dev)
+  libbenchmark-dev python3)
 # What the sanitizer and fuzzing stages need in addition.
 HAMMER_CHECK_PACKAGES=(clang libclang-rt-14-dev)

@@ -107,7 +107,13 @@ if(TARGET hammer-live)
   add_dependencies(test_live_macarena hammer-live)
   # A short soak (6 simulated minutes, 4 people coming and going, under a
   # second); the full hour is in docs/live.md.
-  add_test(NAME live_soak COMMAND hammer_live_soak --minutes 6 --warmup-minutes 2)
+  if(HAMMER_SANITIZE)
+    # Sanitizers keep freed memory in quarantine, so resident memory says
+    # nothing there: the run checks the lifecycle (and the sanitizer the rest).
+    add_test(NAME live_soak COMMAND hammer_live_soak --minutes 2 --warmup-minutes 1 --max-growth-kib 1000000)
+  else()
+    add_test(NAME live_soak COMMAND hammer_live_soak --minutes 6 --warmup-minutes 2)
+  endif()
   set_tests_properties(live_soak PROPERTIES LABELS "live;reliability")
   add_test(NAME live_python_sender
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/live_python_sender.sh $<TARGET_FILE:hammer-live>

@@ -165,7 +165,7 @@ TEST(EvalGestures, VariantsOfOneGestureShareTheirDecision) {
                    set.models.end());
   set.models.push_back(low);
   set.models.push_back(high);
-  set.decision.refractoryFrames = 0;
+  set.decision.refractory = 0;
   EXPECT_EQ(reportedGestures(set), (std::vector<int>{1, 4, 6, 8, 10, 9}));
 
   std::vector<Skeleton> frames;

@@ -345,9 +345,12 @@ TEST(HammerLive, AMalformedLineMidStreamIsReportedAndTheStreamGoesOn) {
 
 TEST(HammerLive, UdpSenderOnLoopback) {
   const std::string out = tempPath("udp.jsonl");
-  // Port 0: hammer-live binds a free port and prints it.
-  FILE* live =
-      ::popen(("'" + kLive + "' --udp 127.0.0.1:0 --idle 1 --quiet --events '" + out + "'").c_str(), "r");
+  // Port 0: hammer-live binds a free port and prints it. The queue holds
+  // the whole recording, so that a recogniser slowed down (a sanitizer, a
+  // loaded machine) loses nothing: KeepLatest never has to drop.
+  FILE* live = ::popen(
+      ("'" + kLive + "' --udp 127.0.0.1:0 --idle 1 --queue 4096 --quiet --events '" + out + "'").c_str(),
+      "r");
   ASSERT_NE(live, nullptr);
   char buffer[4096];
   unsigned short port = 0;
@@ -361,7 +364,9 @@ TEST(HammerLive, UdpSenderOnLoopback) {
   ASSERT_NE(port, 0) << text;
 
   // The sender: the shipped recording's header, then one row per datagram
-  // at a steady pace (the kernel buffer never fills).
+  // at a steady 1,000 per second (33 times the recording's pace), so that
+  // the socket's buffer does not fill even when hammer-live runs slowly (a
+  // sanitizer build on a loaded machine): UDP has no flow control.
   boost::asio::io_context io;
   boost::asio::ip::udp::socket sender(io, boost::asio::ip::udp::v4());
   const boost::asio::ip::udp::endpoint to(boost::asio::ip::make_address("127.0.0.1"), port);
@@ -371,7 +376,7 @@ TEST(HammerLive, UdpSenderOnLoopback) {
     if (line.empty() || line[0] == '#') continue;
     sender.send_to(boost::asio::buffer(line), to);
     ++sent;
-    std::this_thread::sleep_until(start + std::chrono::microseconds(sent * 250));
+    std::this_thread::sleep_until(start + std::chrono::microseconds(sent * 1000));
   }
   while (std::fgets(buffer, sizeof buffer, live) != nullptr) text += buffer;
   EXPECT_EQ(::pclose(live), 0) << text;

@@ -101,7 +101,14 @@ struct UdpSource::Impl {
     if (ec) throw SourceError("udp://" + options.host, "not a numeric IP address: " + ec.message());
     const boost::asio::ip::udp::endpoint endpoint(address, options.port);
     socket.open(endpoint.protocol(), ec);
-    if (!ec) socket.bind(endpoint, ec);
+    if (!ec) {
+      // A larger receive buffer absorbs a sender's burst while the receiving
+      // thread is descheduled; the kernel caps it (net.core.rmem_max), and
+      // failing to enlarge it is not an error.
+      boost::system::error_code ignored;
+      socket.set_option(boost::asio::socket_base::receive_buffer_size(1 << 22), ignored);
+      socket.bind(endpoint, ec);
+    }
     if (ec) {
       throw SourceError("udp://" + options.host + ":" + std::to_string(options.port),
                         "cannot bind: " + ec.message());

@@ -191,7 +191,7 @@ GestureSet msrc12Gestures() {
   set.decision.onLevel = 0.55;
   set.decision.offLevel = 0.3;
   set.decision.dwellFrames = 2;
-  set.decision.refractoryFrames = 15;
+  set.decision.refractory = 0.5;  // 15 frames at 30 Hz
   GestureModel g10 =
       model("G10 change weapon", 10,
             {length(kRightHandAboveShoulder, -0.3, 0.12),
@@ -229,7 +229,7 @@ GestureSet precogStrikes() {
   for (std::size_t i = 1; i < set.models.size(); ++i) setGain(set.models[i], 0.4);
   set.decision.onLevel = 0.5;
   set.decision.offLevel = 0.3;
-  set.decision.refractoryFrames = 15;
+  set.decision.refractory = 0.5;  // 15 frames at 30 Hz
   return set;
 }
 
@@ -282,7 +282,7 @@ Recogniser::Recogniser(const GestureSet& set, std::size_t threads) : set_(set) {
     slot_.push_back(std::size_t(std::find(gestures.begin(), gestures.end(), g.gesture) - gestures.begin()));
   }
   armed_.assign(gestures.size(), true);
-  lastEvent_.assign(gestures.size(), 0);
+  lastEvent_.assign(gestures.size(), 0.0);
   fired_.assign(gestures.size(), false);
   above_.assign(set_.models.size(), 0);
 }
@@ -338,7 +338,8 @@ bool Recogniser::step(const skeleton::Skeleton& frame) {
     const double e = evidence_[b];
     active_ = e >= d.offLevel && e > rest;
     const std::size_t k = slot_[b];
-    const bool refractory = fired_[k] && used_ - lastEvent_[k] < d.refractoryFrames;
+    // The 1e-9 s absorbs the rounding of n × period: 15 frames at 30 Hz are 0.5 s.
+    const bool refractory = fired_[k] && frame.time - lastEvent_[k] < d.refractory - 1e-9;
     const double on = set_.models[b].onLevel >= 0 ? set_.models[b].onLevel : d.onLevel;
     const std::size_t dwell =
         set_.models[b].dwellFrames >= 0 ? std::size_t(set_.models[b].dwellFrames) : d.dwellFrames;
@@ -346,7 +347,7 @@ bool Recogniser::step(const skeleton::Skeleton& frame) {
       newEvents_.push_back({used_, frame.time, set_.models[b].gesture, e});
       armed_[k] = false;
       fired_[k] = true;
-      lastEvent_[k] = used_;
+      lastEvent_[k] = frame.time;
     }
   }
   ++used_;

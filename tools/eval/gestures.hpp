@@ -93,11 +93,15 @@ struct GestureModel {
 
 /** Parameters of the decision layer. */
 struct DecisionOptions {
-  double leak = 0.8;                  ///< confidence multiplier after each step
-  double onLevel = 0.6;               ///< evidence at which an event fires
-  double offLevel = 0.35;             ///< evidence below which a pair may fire again (hysteresis)
-  double restMargin = 0.0;            ///< the firing pair must beat the rest pair by this much
-  std::size_t refractoryFrames = 30;  ///< frames after an event before the same gesture fires again
+  double leak = 0.8;        ///< confidence multiplier after each step
+  double onLevel = 0.6;     ///< evidence at which an event fires
+  double offLevel = 0.35;   ///< evidence below which a pair may fire again (hysteresis)
+  double restMargin = 0.0;  ///< the firing pair must beat the rest pair by this much
+  /**
+   * Seconds of frame time after an event before the same gesture fires
+   * again (frame timestamps, so that dropped frames do not shorten it).
+   */
+  double refractory = 1.0;
   /**
    * Frames the evidence must already have been at the firing level before
    * the event fires: the action point of a held pose comes after the pose
@@ -179,7 +183,7 @@ class Recogniser {
   std::vector<double> evidence_;
   // Per reported gesture (index into reportedGestures()): the decision state.
   std::vector<bool> armed_;
-  std::vector<std::size_t> lastEvent_;
+  std::vector<double> lastEvent_;  // frame time of each gesture's last event
   std::vector<bool> fired_;
   // Per pair.
   std::vector<std::size_t> slot_;   // its gesture's index into the vectors above
