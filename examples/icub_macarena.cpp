@@ -22,7 +22,7 @@
 //                              |
 //                        macarena_dance   (FSM over (left pose, right pose))
 //
-// Run:  hammer_icub_macarena [recording|-] [--threads N] [--svg out.svg] [--interval 0.5] [--help]
+// Run:  hammer_icub_macarena [recording] [--threads N] [--svg out.svg] [--interval 0.5]
 // Default recording: examples/data/macarena_synthetic.csv (synthetic).
 //
 // Expected output (on the shipped recording; docs/icub.md has the figures):
@@ -41,37 +41,16 @@
 //       >>> Macarena #1 detected: frames 30-329 (1.00-10.97 s), intervals 2-21
 //       ...
 //     1446 frames, 96 intervals (last 6 frames not decided)
-//     pose accuracy over 96 labelled intervals: left 95.8 % (92/96), right 96.9 % (93/96), both arms 92.7 % (89/96), pose 96.4 %
-//     Macarena performances detected: 3 (the recording contains 3)
+//     pose accuracy over 96 labelled intervals: left 95.8 % (92/96), right 96.9 % (93/96), both arms 92.7 %
+//     (89/96), pose 96.4 % Macarena performances detected: 3 (the recording contains 3)
 
-#include <exception>
-#include <iostream>
-
-#include <hammer/errors.hpp>
+#include <memory>
 
 #include "macarena/icub/icub_models.hpp"
 #include "macarena/runner.hpp"
 
 int main(int argc, char** argv) {
   using namespace HAMMER::macarena;
-  MacarenaOptions options;
-  bool help = false;
-  try {
-    options = parseArguments(argc, argv, defaultRecordingPath(), &help);
-  } catch (const HAMMER::UsageError& e) {
-    std::cerr << e.what() << "\n" << usage(argv[0]);
-    return 2;
-  }
-  if (help) {
-    std::cout << usage(argv[0]);
-    return 0;
-  }
-  try {
-    icub::IcubRobot robot;
-    runMacarena(options, robot, std::cout);
-  } catch (const std::exception& e) {
-    std::cerr << "hammer_icub_macarena: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  return macarenaMain(argc, argv, "hammer_icub_macarena",
+                      [] { return std::unique_ptr<RobotPairs>(new icub::IcubRobot()); });
 }

@@ -16,7 +16,7 @@
 //                              |
 //                        macarena_dance   (FSM over (left pose, right pose))
 //
-// Run:  hammer_nao_macarena [recording|-] [--threads N] [--svg out.svg] [--interval 0.5] [--help]
+// Run:  hammer_nao_macarena [recording] [--threads N] [--svg out.svg] [--interval 0.5]
 // Default recording: examples/data/macarena_synthetic.csv (synthetic).
 //
 // Expected output on the shipped recording (shortened; 96 interval lines in all):
@@ -37,34 +37,13 @@
 //       both arms 92.7 % (89/96), pose 96.4 %                    (printed on one line)
 //     Macarena performances detected: 3 (the recording contains 3)
 
-#include <exception>
-#include <iostream>
-
-#include <hammer/errors.hpp>
+#include <memory>
 
 #include "macarena/nao/nao_models.hpp"
 #include "macarena/runner.hpp"
 
 int main(int argc, char** argv) {
   using namespace HAMMER::macarena;
-  MacarenaOptions options;
-  bool help = false;
-  try {
-    options = parseArguments(argc, argv, defaultRecordingPath(), &help);
-  } catch (const HAMMER::UsageError& e) {
-    std::cerr << e.what() << "\n" << usage(argv[0]);
-    return 2;
-  }
-  if (help) {
-    std::cout << usage(argv[0]);
-    return 0;
-  }
-  try {
-    nao::NaoRobot nao;
-    runMacarena(options, nao, std::cout);
-  } catch (const std::exception& e) {
-    std::cerr << "hammer_nao_macarena: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  return macarenaMain(argc, argv, "hammer_nao_macarena",
+                      [] { return std::unique_ptr<RobotPairs>(new nao::NaoRobot()); });
 }

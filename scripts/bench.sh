@@ -33,3 +33,5 @@ fi
 "$build/bench_latency" "${latency[@]}" "${args[@]}"
 "$build/bench_readers" "${args[@]}"
 if [ -x "$build/bench_live" ]; then "$build/bench_live" "${args[@]}"; fi
+# The Python module's benchmark, when the module is built (HAMMER_WITH_PYTHON).
+if [ -x "$build/bench_python" ]; then "$build/bench_python" "${args[@]}"; fi

@@ -17,9 +17,8 @@ hammer_ensure_packages() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
 }
 
-# What building the library, the examples and the tests needs (python3: the
-# UDP sender of docs/live.md, run by the test live_python_sender).
+# What building the library, the examples and the tests needs.
 HAMMER_BUILD_PACKAGES=(g++ cmake ninja-build libboost-dev libboost-thread-dev libgtest-dev libgmock-dev
-  libbenchmark-dev python3)
+  libbenchmark-dev pybind11-dev python3-dev python3-numpy python3-pytest)
 # What the sanitizer and fuzzing stages need in addition.
 HAMMER_CHECK_PACKAGES=(clang libclang-rt-14-dev)

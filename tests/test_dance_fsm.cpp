@@ -178,48 +178,59 @@ TEST(IntervalRule, BestPoseTakesTheHighestConfidencePerArm) {
   EXPECT_EQ(bestPose(c, Arm::Right), Pose::Resting);
 }
 
+using Close = IntervalClock::Close;
+
 TEST(IntervalRule, CutsIntervalsOnTimestamps) {
   EXPECT_THROW(IntervalClock(0), UsageError);
   EXPECT_THROW(IntervalClock(-1), UsageError);
-  // 0.3 s intervals, frames every 0.1 s from t = 5: intervals of three frames.
+  // 0.3 s intervals, frames every 0.1 s from t = 5: each third frame is its
+  // interval's last, since the next one would fall in the next interval.
   IntervalClock clock(0.3);
   std::vector<std::size_t> closedAt;
   for (std::size_t frame = 0; frame < 10; ++frame) {
-    if (clock.add(5.0 + 0.1 * static_cast<double>(frame))) {
-      closedAt.push_back(frame);
-      EXPECT_EQ(clock.closed().lastFrame, frame - 1);
-      EXPECT_EQ(clock.closed().firstFrame, frame - 3);
-      EXPECT_EQ(clock.closed().index, frame / 3 - 1);
-      EXPECT_NEAR(clock.closed().startTime, 5.0 + 0.1 * static_cast<double>(frame - 3), 1e-12);
-      EXPECT_NEAR(clock.closed().endTime, 5.0 + 0.1 * static_cast<double>(frame - 1), 1e-12);
-    }
+    const Close c = clock.add(5.0 + 0.1 * static_cast<double>(frame));
+    if (c == Close::None) continue;
+    EXPECT_EQ(c, Close::AtThisFrame);
+    closedAt.push_back(frame);
+    EXPECT_EQ(clock.closed().lastFrame, frame);
+    EXPECT_EQ(clock.closed().firstFrame, frame - 2);
+    EXPECT_EQ(clock.closed().index, frame / 3);
+    EXPECT_NEAR(clock.closed().startTime, 5.0 + 0.1 * static_cast<double>(frame - 2), 1e-12);
+    EXPECT_NEAR(clock.closed().endTime, 5.0 + 0.1 * static_cast<double>(frame), 1e-12);
   }
-  // The frame that opens an interval closes the previous one.
-  EXPECT_EQ(closedAt, (std::vector<std::size_t>{3, 6, 9}));
+  EXPECT_EQ(closedAt, (std::vector<std::size_t>{2, 5, 8}));
   EXPECT_EQ(clock.frames(), 10u);
   EXPECT_EQ(clock.openFrames(), 1u);
   EXPECT_THROW(clock.add(5.0), UsageError);  // time goes backwards
 }
 
 TEST(IntervalRule, DroppedFramesDoNotShiftTheIntervals) {
-  // 30 Hz, 0.5 s: without drops frames 15, 30, 45 open intervals 1, 2, 3.
-  // Dropping frames 14, 15 and 29 leaves the boundaries where they were.
+  // 30 Hz, 0.5 s: without drops frames 14, 29, 44 close intervals 0, 1, 2.
+  // Frame 14 dropped: frame 15 reveals that interval 0 had ended. Frame 28
+  // dropped: 29 still closes its interval (the period is the shorter gap).
   IntervalClock clock(0.5);
-  std::vector<std::size_t> opened;
+  std::vector<std::pair<std::size_t, Close>> closes;
+  std::vector<std::size_t> indexes;
   for (std::size_t frame = 0; frame < 50; ++frame) {
-    if (frame == 14 || frame == 15 || frame == 29) continue;
-    if (clock.add(static_cast<double>(frame) / 30.0)) opened.push_back(frame);
+    if (frame == 14 || frame == 28) continue;
+    const Close c = clock.add(static_cast<double>(frame) / 30.0);
+    if (c == Close::None) continue;
+    closes.emplace_back(frame, c);
+    indexes.push_back(clock.closed().index);
   }
-  EXPECT_EQ(opened, (std::vector<std::size_t>{16, 30, 45}));
+  const std::vector<std::pair<std::size_t, Close>> expected = {
+      {15, Close::BeforeThisFrame}, {29, Close::AtThisFrame}, {44, Close::AtThisFrame}};
+  EXPECT_EQ(closes, expected);
+  EXPECT_EQ(indexes, (std::vector<std::size_t>{0, 1, 2}));
 }
 
 TEST(IntervalRule, AGapSkipsIntervalNumbers) {
   IntervalClock clock(0.5);
-  EXPECT_FALSE(clock.add(0.0));
-  EXPECT_FALSE(clock.add(0.2));
-  EXPECT_TRUE(clock.add(2.1));  // intervals 1 to 3 have no frame
+  EXPECT_EQ(clock.add(0.0), Close::None);
+  EXPECT_EQ(clock.add(0.2), Close::None);
+  EXPECT_EQ(clock.add(2.1), Close::BeforeThisFrame);  // intervals 1 to 3 have no frame
   EXPECT_EQ(clock.closed().index, 0u);
-  EXPECT_TRUE(clock.add(2.6));
+  EXPECT_EQ(clock.add(2.6), Close::BeforeThisFrame);  // 2.1 + 1.9 s stays in interval 4: not its last
   EXPECT_EQ(clock.closed().index, 4u);
 }
 
@@ -301,27 +312,32 @@ TEST_P(DanceModelThreads, ReportsEachCompletePerformanceThroughTheHierarchy) {
   std::future<DanceDetection> firstDetection = first.get_future();
 
   // Two performances with a partial one in between; each figure held 2
-  // intervals of 5 frames at 10 Hz; the confidences are reset before every
-  // frame that opens an interval, as MacarenaRecogniser does. One frame more
-  // at the end opens the interval that closes the last one.
+  // intervals of 5 frames at 10 Hz. The model decides on each interval's
+  // last frame and resets the pose pairs itself; the test only reads.
   const Figures full = dance(2);
   const Figures partial(full.begin(), full.begin() + 10);
   const Figures script = concat({full, Figures(2, F(R, R)), partial, full});
-  IntervalClock clock(0.5);
   std::size_t frame = 0;
-  const auto stepFrame = [&](const Figure& f) {
-    const double time = static_cast<double>(frame++) / 10.0;
-    if (clock.add(time)) core->resetConfidences();
-    core->step(figureState(f, time));
-  };
   for (const Figure& f : script) {
-    for (int k = 0; k < 5; ++k) stepFrame(f);
+    for (int k = 0; k < 5; ++k) {
+      const double time = static_cast<double>(frame++) / 10.0;
+      core->step(figureState(f, time));
+      const ConfidenceMap confidences = core->confidences();
+      if (frame % 5 == 0) {
+        // An interval's last frame: the model decided, then its ChildReset
+        // reset the ten pose pairs at the end of the step.
+        for (const std::string& name : allPairNames()) EXPECT_EQ(confidences.at(name), 0.0) << name;
+      }
+      EXPECT_EQ(model->resets(), frame / 5);
+    }
   }
-  stepFrame(F(R, R));
 
   // Only the very first frame has no prediction to evaluate; every later
   // frame adds 1 to the pairs of its figure, so the decisions follow the
   // script exactly.
+  EXPECT_EQ(model->decisionCount(), script.size());
+  EXPECT_EQ(model->decisionsSince(script.size() - 1).size(), 1u);
+  EXPECT_TRUE(model->decisionsSince(script.size()).empty());
   const std::vector<IntervalDecision> modelDecisions = model->decisions();
   ASSERT_EQ(modelDecisions.size(), script.size());
   for (std::size_t i = 0; i < script.size(); ++i) {

@@ -36,43 +36,55 @@ IntervalClock::IntervalClock(double seconds) : seconds_(seconds) {
   }
 }
 
-bool IntervalClock::add(double time) {
+std::size_t IntervalClock::indexOf(double time) const {
+  // The 1e-9 absorbs the rounding of times printed to the microsecond: a
+  // frame stamped exactly on a boundary belongs to the later interval.
+  return static_cast<std::size_t>(std::floor((time - origin_) / seconds_ + 1e-9));
+}
+
+IntervalClock::Close IntervalClock::add(double time) {
   if (!std::isfinite(time)) throw UsageError("frame time is not a finite number");
   if (frames_ == 0) origin_ = time;
-  if (frames_ > 0 && time < lastTime_) {
-    throw UsageError("frame time goes backwards: " + std::to_string(time) + " s after " +
-                     std::to_string(lastTime_) + " s");
+  if (frames_ > 0) {
+    if (time < lastTime_) {
+      throw UsageError("frame time goes backwards: " + std::to_string(time) + " s after " +
+                       std::to_string(lastTime_) + " s");
+    }
+    const double gap = time - lastTime_;
+    if (gap > 0) {
+      // One dropped frame doubles one gap: the shorter of the last two is the period.
+      period_ = lastGap_ > 0 ? std::min(gap, lastGap_) : gap;
+      lastGap_ = gap;
+    }
   }
-  // The 1e-9 absorbs the rounding of times printed to the microsecond:
-  // a frame stamped exactly on a boundary opens the next interval.
-  const std::size_t index = static_cast<std::size_t>(std::floor((time - origin_) / seconds_ + 1e-9));
-  bool closes = false;
-  if (openFrames_ == 0 || index != open_.index) {
-    closes = openFrames_ > 0;
-    if (closes) closed_ = open_;
+  std::size_t index = indexOf(time);
+  // A frame of an interval already decided counts towards the next one.
+  if (anyClosed_ && index <= closed_.index) index = closed_.index + 1;
+  Close close = Close::None;
+  if (openFrames_ > 0 && index != open_.index) {
+    closed_ = open_;
+    anyClosed_ = true;
+    openFrames_ = 0;
+    close = Close::BeforeThisFrame;
+  }
+  if (openFrames_ == 0) {
     open_ = IntervalDecision();
     open_.index = index;
     open_.firstFrame = frames_;
     open_.startTime = time;
-    openFrames_ = 0;
   }
   open_.lastFrame = frames_;
   open_.endTime = time;
-  lastTime_ = time;
   ++openFrames_;
   ++frames_;
-  return closes;
-}
-
-bool IntervalClock::finish() {
-  const std::size_t n = openFrames_;
-  openFrames_ = 0;
-  if (n < 2) return false;
-  const double period = (open_.endTime - open_.startTime) / static_cast<double>(n - 1);
-  const double end = origin_ + static_cast<double>(open_.index + 1) * seconds_;
-  if (open_.endTime + period < end - 1e-9) return false;
-  closed_ = open_;
-  return true;
+  lastTime_ = time;
+  if (close == Close::None && period_ > 0 && indexOf(time + period_) > open_.index) {
+    closed_ = open_;
+    anyClosed_ = true;
+    openFrames_ = 0;
+    close = Close::AtThisFrame;
+  }
+  return close;
 }
 
 IntervalDecision decideInterval(const IntervalDecision& interval, const ConfidenceMap& confidences) {
@@ -170,6 +182,7 @@ DanceModel::Ptr DanceModel::registerWith(Core& core, const DanceOptions& options
   PairOptions pair;
   pair.confidence = ConfidenceFunction(&noConfidence);
   core.registerPair(model, boost::make_shared<EmptyForwardModel>(), pair);
+  model->reset_ = ChildReset::attach(core, model->dependencies());
   return model;
 }
 
@@ -200,25 +213,44 @@ std::vector<IntervalDecision> DanceModel::decisions() const {
 
 Signals::KPtr DanceModel::execute(const State::KPtr& current, const State::KPtr& /*target*/,
                                   const ConfidenceMap& dependencies) {
-  if (!clock_.add(current->get<double>(timeKey_))) {
-    // Copy-assigning a map with the same keys reuses its nodes: no allocation per frame.
-    previous_ = dependencies;
-    return empty_;
+  switch (clock_.add(current->get<double>(timeKey_))) {
+    case IntervalClock::Close::AtThisFrame:
+      decide(clock_.closed(), dependencies);
+      break;
+    case IntervalClock::Close::BeforeThisFrame:
+      // The interval ended before this frame: judged as after its last frame.
+      decide(clock_.closed(), previous_);
+      break;
+    case IntervalClock::Close::None:
+      break;
   }
-  // This frame opens a new interval: the previous one is judged on the
-  // confidences as they stood after its last frame, i.e. before the reset
-  // that preceded this step.
-  decide(clock_.closed());
+  // Copy-assigning a map with the same keys reuses its nodes: no allocation per frame.
   previous_ = dependencies;
   return empty_;
 }
 
-void DanceModel::finish() {
-  if (clock_.finish()) decide(clock_.closed());
+std::size_t DanceModel::decisionCount() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return decided_;
 }
 
-void DanceModel::decide(const IntervalDecision& interval) {
-  const IntervalDecision decision = decideInterval(interval, previous_);
+std::vector<IntervalDecision> DanceModel::decisionsSince(std::size_t first) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  // decisions_ holds the last ones: decided_ - decisions_.size() are forgotten.
+  const std::size_t forgotten = decided_ - decisions_.size();
+  const std::size_t from = first > forgotten ? first - forgotten : 0;
+  if (from >= decisions_.size()) return {};
+  return std::vector<IntervalDecision>(decisions_.begin() + static_cast<std::ptrdiff_t>(from),
+                                       decisions_.end());
+}
+
+std::uint64_t DanceModel::resets() const { return reset_ ? reset_->resets() : 0; }
+
+void DanceModel::decide(const IntervalDecision& interval, const ConfidenceMap& confidences) {
+  const IntervalDecision decision = decideInterval(interval, confidences);
+  // Each interval is judged on its own frames: the pose pairs start again
+  // from the initial confidence once this step is complete.
+  if (reset_) reset_->request();
   const int before = fsm_.state();
   const bool complete = fsm_.feed(decision.figure);
   if (fsm_.state() == 1 && before != 1) {
@@ -235,6 +267,7 @@ void DanceModel::decide(const IntervalDecision& interval) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     decisionHandler = decisionHandler_;
+    ++decided_;
     if (options_.history > 0) {
       decisions_.push_back(decision);
       if (decisions_.size() > options_.history) decisions_.pop_front();

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include <hammer/aspect_key.hpp>
+#include <hammer/child_reset.hpp>
 #include <hammer/confidence.hpp>
 #include <hammer/core.hpp>
 #include <hammer/forward_model.hpp>
@@ -64,56 +65,61 @@ struct IntervalDecision {
  * The clock of the paper's decision rule, on the frames' timestamps: the
  * time from the first frame is cut into intervals of @p seconds (the
  * paper's 15 frames at 30 Hz = 0.5 s), interval k holding the frames with
- * k·T <= t − t0 < (k+1)·T. An interval is complete when the first frame of
- * a later one arrives; it is decided then, on the confidences as after its
- * last frame, which are then reset, so that each interval is judged on its
- * own frames.
- *
- * Because intervals are cut on time, a dropped frame only removes one
- * frame's evidence from its interval and never shifts the later decisions;
- * an interval without any frame (a gap) has no decision.
+ * k·T <= t − t0 < (k+1)·T. An interval is decided once, on the confidences
+ * as after its last frame, which are then reset, so that each interval is
+ * judged on its own frames:
+ * - Close::AtThisFrame: the frame is its interval's last, because the next
+ *   frame, one frame period later (the shorter of the last two gaps between
+ *   frames), would fall in a later interval. On a regular stream every
+ *   interval closes so, exactly as the paper's count of 15 frames does.
+ * - Close::BeforeThisFrame: the frame opens a later interval while the
+ *   previous one is still undecided (its last frame was dropped, or came
+ *   early): that interval is decided on the confidences before this frame.
+ * Frames that still fall in an interval already decided (a frame that came
+ * later than predicted) count towards the next interval. Because intervals
+ * are cut on time, a dropped frame removes its own evidence and never
+ * shifts later decisions; an interval without frames (a gap) has no
+ * decision.
  *
  * Thread safety: none; one clock per thread of use.
  */
 class IntervalClock {
  public:
+  /** What add() closed. */
+  enum class Close { None, AtThisFrame, BeforeThisFrame };
+
   /** @throws UsageError if @p seconds is not a positive finite number */
   explicit IntervalClock(double seconds = 0.5);
 
   /**
    * Counts a frame of timestamp @p time (not earlier than the previous
-   * frame's). Returns true if it is the first frame of a new interval and
-   * the previous interval holds frames: that interval is then complete, and
-   * closed() describes it until the next call.
+   * frame's); closed() describes the interval it closed, if any, until the
+   * next call.
    * @throws UsageError if @p time is earlier than the previous frame's or not finite
    */
-  bool add(double time);
+  Close add(double time);
 
-  /**
-   * The stream has ended (or the body left): returns true if the open
-   * interval is complete all the same, i.e. if a next frame one frame
-   * period after its last (the period measured over the interval's own
-   * frames) would have opened the next interval. closed() then describes
-   * it. Either way the open interval is emptied; add() may go on.
-   */
-  bool finish();
-
-  /** The interval completed by the last add() or finish() that returned true. */
+  /** The interval completed by the last add() that closed one. */
   const IntervalDecision& closed() const { return closed_; }
-  /** Frames counted in the interval still open (not decided yet). */
+  /** Frames counted since the last interval closed (not decided yet). */
   std::size_t openFrames() const { return openFrames_; }
   /** Frames counted so far. */
   std::size_t frames() const { return frames_; }
   double seconds() const { return seconds_; }
 
  private:
+  std::size_t indexOf(double time) const;
+
   double seconds_;
   double origin_ = 0;
   double lastTime_ = 0;
+  double lastGap_ = 0;  // 0: unknown
+  double period_ = 0;   // the shorter of the last two gaps; 0: unknown
   std::size_t frames_ = 0;
   std::size_t openFrames_ = 0;
-  IntervalDecision open_;    // index, frames and times of the open interval
-  IntervalDecision closed_;  // the interval the last true add() completed
+  bool anyClosed_ = false;
+  IntervalDecision open_;    // index, frames and times of the frames not decided yet
+  IntervalDecision closed_;  // the interval the last closing add() completed
 };
 
 /**
@@ -201,10 +207,13 @@ struct DanceOptions {
  * The high-level inverse model of the dance: it depends on the ten pose
  * pairs (allPairNames()), applies the interval rule to their confidences and
  * runs MacarenaFsm on the decisions. It subscribes to the frame timestamp
- * (kTimeAspect) and keeps its own IntervalClock: at the first frame of a new
- * interval it decides the previous one on the confidences of the previous
- * step, as they were before the reset. It expects the confidences to be
- * reset before every step that opens an interval, as MacarenaRecogniser does.
+ * (kTimeAspect) and keeps its own IntervalClock. After each decision it
+ * resets its children's confidences itself, through the ChildReset that
+ * registerWith() attaches (the reset follows at the end of the step), so
+ * the application only reads. An interval closed before the frame that
+ * revealed its end (IntervalClock::Close::BeforeThisFrame) is decided on
+ * the confidences of the previous step; that frame's own evidence goes
+ * with the reset.
  *
  * It subscribes to no aspect and returns empty Signals; DanceModel::make
  * gives it a trivial forward model (an empty prediction, so the Macarena
@@ -234,13 +243,14 @@ class DanceModel : public InverseModel {
   /** Called (on a Core thread) for every decision, before the detection it completes. */
   void setDecisionHandler(const DecisionHandler& handler);
 
-  /**
-   * The stream has ended: decides the open interval if it is complete
-   * (IntervalClock::finish()), on the confidences of the last step. Call it
-   * while the Core is idle, on the thread that steps it; the handlers run
-   * on that thread.
-   */
-  void finish();
+  /** Every interval decision the model took so far, forgotten or not. */
+  std::size_t decisionCount() const;
+  /** The kept decisions from the @p first-th on (0-based, counting every decision), in order. */
+  std::vector<IntervalDecision> decisionsSince(std::size_t first) const;
+  /** Resets of the pose pairs' confidences so far (one per decision). */
+  std::uint64_t resets() const;
+  /** The model's clock (read it between steps). */
+  const IntervalClock& clock() const { return clock_; }
 
   /** The detections so far (the last DanceOptions::history of them). */
   std::vector<DanceDetection> detections() const;
@@ -254,7 +264,7 @@ class DanceModel : public InverseModel {
                         const ConfidenceMap& dependencies) override;
 
  private:
-  void decide(const IntervalDecision& interval);
+  void decide(const IntervalDecision& interval, const ConfidenceMap& confidences);
 
   DanceOptions options_;
   AspectKey timeKey_;
@@ -265,12 +275,14 @@ class DanceModel : public InverseModel {
   double confidenceSum_ = 0;  // of the decisions since start_
   std::size_t confidenceCount_ = 0;
   Signals::KPtr empty_;
+  ChildReset::Ptr reset_;  // set by registerWith() before the first step
   Handler handler_;
   DecisionHandler decisionHandler_;
   mutable std::mutex mutex_;  // guards detections_, decisions_, detected_ and the handlers
   std::deque<DanceDetection> detections_;
   std::deque<IntervalDecision> decisions_;
   std::size_t detected_ = 0;
+  std::size_t decided_ = 0;
 };
 
 }  // namespace macarena

@@ -1,6 +1,8 @@
 #include "macarena/recogniser.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 
 #include <hammer/errors.hpp>
 #include <hammer/skeleton/angles.hpp>
@@ -30,7 +32,7 @@ DanceOptions danceOptions(const RecogniserOptions& options) {
 }  // namespace
 
 MacarenaRecogniser::MacarenaRecogniser(RobotPairs& robot, const RecogniserOptions& options)
-    : core_(makeCore(options)), clock_(options.interval) {
+    : core_(makeCore(options)) {
   core_->setConfidenceFunction(makeMacarenaConfidence(options.confidence));
   robot.registerPosePairs(*core_);
   const StringVector registered = core_->pairs();
@@ -38,6 +40,12 @@ MacarenaRecogniser::MacarenaRecogniser(RobotPairs& robot, const RecogniserOption
     if (std::find(registered.begin(), registered.end(), name) == registered.end()) {
       throw UsageError(robot.name() + " did not register the pose pair \"" + name + "\"");
     }
+  }
+  if (options.keepStepConfidences) {
+    // Added before the dance model's ChildReset, so it runs first and sees
+    // the values the decision was taken on.
+    Core* const core = core_.get();
+    core_->addStepObserver([this, core](const StepInfo&) { core->confidences(stepConfidences_); });
   }
   dance_ = DanceModel::registerWith(*core_, danceOptions(options));
   // The handlers run on a Core thread while step() waits for the step, so
@@ -49,20 +57,14 @@ MacarenaRecogniser::MacarenaRecogniser(RobotPairs& robot, const RecogniserOption
 void MacarenaRecogniser::step(const skeleton::Skeleton& frame) {
   decisions_.clear();
   detections_.clear();
+  if (!std::isfinite(frame.time) || (dance_->clock().frames() > 0 && frame.time < lastTime_)) {
+    throw UsageError("frame time " + std::to_string(frame.time) + " s is not after the previous frame's (" +
+                     std::to_string(lastTime_) + " s)");
+  }
   State::Ptr state = skeleton::armAngleState(frame);
   state->put<double>(kTimeAspect, frame.time);
-  // The dance model's clock sees the same timestamps in the same order, so
-  // both agree on which frame opens an interval: the confidences restart
-  // from zero for it, after the dance model has seen the previous step's.
-  if (clock_.add(frame.time)) core_->resetConfidences();
+  lastTime_ = frame.time;
   core_->step(state);
-}
-
-void MacarenaRecogniser::finish() {
-  decisions_.clear();
-  detections_.clear();
-  clock_.finish();
-  dance_->finish();
 }
 
 }  // namespace macarena

@@ -57,6 +57,11 @@ struct RecogniserOptions {
   FsmOptions fsm;                ///< tolerance of the FSM
   /** DanceOptions::history: decisions and detections the dance model keeps. */
   std::size_t history = std::size_t(-1);
+  /**
+   * Keep each step's confidences as the step left them, before the dance
+   * model's reset (stepConfidences()); for plots.
+   */
+  bool keepStepConfidences = false;
 };
 
 /**
@@ -66,9 +71,9 @@ struct RecogniserOptions {
  *                                                   (reset when an interval opens)
  *
  * step() turns a frame into the six-angle State (skeleton::armAngleState)
- * with the frame's timestamp (kTimeAspect), resets the confidences when the
- * frame opens a new decision interval (IntervalClock), and steps the Core;
- * the dance model decides the interval just closed and runs the FSM. The
+ * with the frame's timestamp (kTimeAspect) and steps the Core; the dance
+ * model decides the interval the frame closes (IntervalClock), resets its
+ * pose pairs through its ChildReset and runs the FSM. The
  * decisions and detections a step completed are then in decisions() and
  * detections(). Memory does not grow with the frames (the dance model's
  * history is RecogniserOptions::history).
@@ -95,21 +100,20 @@ class MacarenaRecogniser {
    */
   void step(const skeleton::Skeleton& frame);
 
-  /**
-   * The stream has ended (or the body left): decides the open interval if
-   * it is complete (IntervalClock::finish()). Further frames may follow.
-   */
-  void finish();
-
-  /** The decisions the last step() or finish() completed (zero or one). */
+  /** The decisions the last step() completed (zero or one). */
   const std::vector<IntervalDecision>& decisions() const { return decisions_; }
-  /** The detections the last step() or finish() completed. */
+  /** The detections the last step() completed. */
   const std::vector<DanceDetection>& detections() const { return detections_; }
 
   /** Frames stepped. */
-  std::size_t frames() const { return clock_.frames(); }
-  /** Frames of the interval still open (stepped, not decided yet). */
-  std::size_t openFrames() const { return clock_.openFrames(); }
+  std::size_t frames() const { return dance_->clock().frames(); }
+  /** Frames stepped since the last decision. */
+  std::size_t openFrames() const { return dance_->clock().openFrames(); }
+  /**
+   * With RecogniserOptions::keepStepConfidences, every pair's confidence
+   * (Core::pairs() order) as the last step left them, before the reset.
+   */
+  const std::vector<double>& stepConfidences() const { return stepConfidences_; }
 
   Core& core() { return *core_; }
   const Core& core() const { return *core_; }
@@ -118,7 +122,8 @@ class MacarenaRecogniser {
  private:
   Core::Ptr core_;
   DanceModel::Ptr dance_;
-  IntervalClock clock_;
+  double lastTime_ = 0;
+  std::vector<double> stepConfidences_;
   std::vector<IntervalDecision> decisions_;
   std::vector<DanceDetection> detections_;
 };

@@ -4,6 +4,8 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
+#include <iostream>
 #include <memory>
 #include <ostream>
 
@@ -113,6 +115,7 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
   recogniserOptions.fsm = options.fsm;
   // The runner collects what it reports itself; the dance model keeps nothing.
   recogniserOptions.history = 0;
+  recogniserOptions.keepStepConfidences = !options.svgPath.empty();
   MacarenaRecogniser recogniser(robot, recogniserOptions);
   const Core& core = recogniser.core();
 
@@ -130,9 +133,7 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
   LabelCounts counts;
   skeleton::Skeleton frame;
 
-  // Reports what the last step (or finish) completed. A decision is taken
-  // by the frame that opens the next interval: the labels counted so far
-  // are the decided interval's, that frame's label is the next one's.
+  // Reports what the last step completed.
   const auto report = [&]() {
     for (const IntervalDecision& decision : recogniser.decisions()) {
       if (plotting) plot.addDecision(decision);
@@ -201,22 +202,26 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
     }
     ++result.frames;
 
+    // A frame that closes its own interval counts in it; a frame that
+    // revealed that the previous interval had ended counts in the next one.
+    const std::vector<IntervalDecision>& decided = recogniser.decisions();
+    const bool closesItsOwn = !decided.empty() && decided.back().lastFrame + 1 == result.frames;
+    if (haveTruth && closesItsOwn) counts.add(truth);
     report();
-    if (haveTruth) counts.add(truth);
+    if (haveTruth && !closesItsOwn) counts.add(truth);
     if (plotting) {
-      plot.addFrame(core.confidences());
+      const StringVector pairs = core.pairs();
+      ConfidenceMap confidences;
+      for (std::size_t i = 0; i < pairs.size(); ++i)
+        confidences.emplace(pairs[i], recogniser.stepConfidences()[i]);
+      plot.addFrame(confidences);
       if (haveTruth) plot.addTruth(truth);
     }
   }
-  // The end of the recording completes the last interval if its frames reach its end.
-  const std::size_t decidedBefore = result.decided;
-  const std::size_t open = recogniser.openFrames();
-  recogniser.finish();
-  report();
   result.skippedFrames = reader->skippedFrames();
 
   out << "\n" << result.frames << " frames, " << result.decided << " intervals";
-  const std::size_t trailing = result.decided > decidedBefore ? 0 : open;
+  const std::size_t trailing = recogniser.openFrames();
   if (trailing != 0) out << " (last " << trailing << " frames not decided)";
   if (result.skippedFrames != 0) out << ", " << result.skippedFrames << " untracked frames skipped";
   out << "\n";
@@ -262,10 +267,8 @@ double parseSeconds(const std::string& option, const char* text) {
 
 }  // namespace
 
-MacarenaOptions parseArguments(int argc, const char* const* argv, const std::string& defaultRecording,
-                               bool* help) {
+MacarenaOptions parseArguments(int argc, const char* const* argv, const std::string& defaultRecording) {
   MacarenaOptions options;
-  if (help != nullptr) *help = false;
   options.recording = defaultRecording;
   bool haveRecording = false;
   for (int i = 1; i < argc; ++i) {
@@ -282,9 +285,8 @@ MacarenaOptions parseArguments(int argc, const char* const* argv, const std::str
       options.svgPath = value();
     } else if (arg == "--quiet") {
       options.printTimeline = false;
-    } else if ((arg == "--help" || arg == "-h") && help != nullptr) {
-      *help = true;
-      return options;
+    } else if (arg == "--help" || arg == "-h") {
+      options.help = true;
     } else if (arg == "-") {
       if (haveRecording) throw UsageError("more than one recording given: -");
       options.recording = arg;
@@ -299,6 +301,29 @@ MacarenaOptions parseArguments(int argc, const char* const* argv, const std::str
     }
   }
   return options;
+}
+
+int macarenaMain(int argc, const char* const* argv, const std::string& program,
+                 const std::function<std::unique_ptr<RobotPairs>()>& makeRobot) {
+  MacarenaOptions options;
+  try {
+    options = parseArguments(argc, argv, defaultRecordingPath());
+  } catch (const UsageError& e) {
+    std::cerr << e.what() << "\n" << usage(argv[0]);
+    return 2;
+  }
+  if (options.help) {
+    std::cout << usage(argv[0]);
+    return 0;
+  }
+  try {
+    const std::unique_ptr<RobotPairs> robot = makeRobot();
+    runMacarena(options, *robot, std::cout);
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
 }
 
 std::string usage(const std::string& program) {

@@ -6,7 +6,9 @@
  */
 
 #include <cstddef>
+#include <functional>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -37,6 +39,7 @@ struct MacarenaOptions {
   bool printTimeline = true;     ///< print one line per interval
   /** Keep every interval in MacarenaResult::intervals (per-interval memory; off for endless streams). */
   bool keepIntervals = true;
+  bool help = false;  ///< --help was given: print usage() and exit 0
 };
 
 /** One interval as the runner saw it. */
@@ -106,13 +109,22 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
 
 /**
  * Parses the command line shared by the examples:
- * `[recording|-] [--threads N] [--svg out.svg] [--interval SECONDS] [--quiet] [--help]`.
- * Sets @p help (and returns the defaults) when `--help` or `-h` is given.
+ * `[recording|-] [--threads N] [--svg out.svg] [--interval SECONDS] [--quiet] [--help]`
+ * (`--help` or `-h` sets MacarenaOptions::help).
  * @p defaultRecording is used when no recording is given.
  * @throws UsageError on an unknown option or a bad number
  */
-MacarenaOptions parseArguments(int argc, const char* const* argv, const std::string& defaultRecording,
-                               bool* help = nullptr);
+MacarenaOptions parseArguments(int argc, const char* const* argv, const std::string& defaultRecording);
+
+/**
+ * The main() of the Macarena examples: parses the command line (usage() on
+ * --help), builds the robot with @p makeRobot and runs runMacarena() on it,
+ * printing to std::cout; errors go to std::cerr prefixed with @p program.
+ * @return the exit status: 0 on success (and for --help), 1 if the run
+ * failed, 2 on a bad command line
+ */
+int macarenaMain(int argc, const char* const* argv, const std::string& program,
+                 const std::function<std::unique_ptr<RobotPairs>()>& makeRobot);
 
 /** The usage line of parseArguments(). */
 std::string usage(const std::string& program);

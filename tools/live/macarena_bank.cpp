@@ -22,11 +22,6 @@ void MacarenaBank::frame(const Frame& frame, EventSink& sink) {
   emit(frame.arrival, sink);
 }
 
-void MacarenaBank::retire(EventSink& sink) {
-  recogniser_.finish();
-  emit(Clock::now(), sink);
-}
-
 void MacarenaBank::emit(Clock::time_point arrival, EventSink& sink) {
   for (const macarena::IntervalDecision& d : recogniser_.decisions()) {
     event_.kind = EventKind::Decision;

@@ -35,8 +35,6 @@ class MacarenaBank : public BodyBank {
   MacarenaBank(std::int64_t body, macarena::RobotPairs& robot, const macarena::RecogniserOptions& options);
 
   void frame(const Frame& frame, EventSink& sink) override;
-  /** Decides the last interval if the body's frames reached its end. */
-  void retire(EventSink& sink) override;
 
   const macarena::MacarenaRecogniser& recogniser() const { return recogniser_; }
 
