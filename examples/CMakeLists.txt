@@ -13,7 +13,7 @@ add_library(hammer_macarena STATIC
   macarena/runner.cpp
   macarena/svg_plot.cpp)
 target_include_directories(hammer_macarena PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hammer_macarena PUBLIC hammer_skeleton PRIVATE hammer_build_flags)
+target_link_libraries(hammer_macarena PUBLIC hammer_skeleton PRIVATE hammer_format hammer_build_flags)
 target_compile_definitions(hammer_macarena PRIVATE
   HAMMER_MACARENA_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 

@@ -39,6 +39,10 @@ target_include_directories(hammer_skeleton PUBLIC
 target_link_libraries(hammer_skeleton PUBLIC hammer PRIVATE $<BUILD_INTERFACE:hammer_build_flags>)
 
 
+# Learned gesture pairs (hammer::learned), on top of the skeleton library.
+add_subdirectory(learned)
+# Text formatting shared by the tools' reports and the examples' plots (internal).
+add_subdirectory(util)
 # Live sources, event sinks and one model bank per body (hammer::live).
 if(HAMMER_BUILD_LIVE)
   add_subdirectory(live)

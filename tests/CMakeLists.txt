@@ -39,6 +39,7 @@ hammer_add_test(test_readers SOURCES test_readers.cpp LIBS hammer_skeleton LABEL
 hammer_add_test(test_writer SOURCES test_writer.cpp LIBS hammer_skeleton LABELS skeleton)
 hammer_add_test(test_angles SOURCES test_angles.cpp LIBS hammer_skeleton LABELS skeleton)
 hammer_add_test(test_features SOURCES test_features.cpp LIBS hammer_skeleton LABELS skeleton)
+hammer_add_test(test_learned SOURCES test_learned.cpp LIBS hammer_learned LABELS "learned;concurrency")
 
 # ---------------------------------------------- Macarena, Nao, iCub examples
 if(TARGET hammer_macarena)
@@ -76,6 +77,10 @@ if(TARGET hammer_gestures)
   hammer_add_test(test_eval_gestures SOURCES test_eval_gestures.cpp LIBS hammer_gestures LABELS eval)
   hammer_add_test(test_eval_development SOURCES test_eval_development.cpp LIBS hammer_gestures
     LABELS "eval;data")
+  # Cross-validation on the development data: about a minute of CPU.
+  set_tests_properties(test_eval_development PROPERTIES TIMEOUT 600)
+  add_test(NAME hammer_train_help COMMAND hammer-train --help)
+  set_tests_properties(hammer_train_help PROPERTIES LABELS eval PASS_REGULAR_EXPRESSION "usage: hammer-train")
 endif()
 
 # ----------------------------------------------------------- reliability

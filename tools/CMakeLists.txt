@@ -1,6 +1,7 @@
-# The programs beside the library: the evaluation tool (hammer-eval) and the
-# soak program.
+# The programs beside the library: the evaluation tool (hammer-eval), the
+# learning tool (hammer-train) and the soak program.
 add_subdirectory(eval)
+add_subdirectory(train)
 add_subdirectory(soak)
 # hammer-live needs the Macarena example's recogniser.
 if(HAMMER_BUILD_LIVE AND HAMMER_BUILD_EXAMPLES)
