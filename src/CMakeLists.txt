@@ -40,3 +40,7 @@ target_link_libraries(hammer_skeleton PUBLIC hammer PRIVATE $<BUILD_INTERFACE:ha
 add_subdirectory(learned)
 # Text formatting shared by the tools' reports and the examples' plots (internal).
 add_subdirectory(util)
+# Live sources, event sinks and one model bank per body (hammer::live).
+if(HAMMER_BUILD_LIVE)
+  add_subdirectory(live)
+endif()

@@ -178,26 +178,75 @@ TEST(IntervalRule, BestPoseTakesTheHighestConfidencePerArm) {
   EXPECT_EQ(bestPose(c, Arm::Right), Pose::Resting);
 }
 
-TEST(IntervalRule, DecidesEveryNFrames) {
-  EXPECT_THROW(IntervalDecider(0), UsageError);
-  IntervalDecider decider(3);
+using Close = IntervalClock::Close;
+
+TEST(IntervalRule, CutsIntervalsOnTimestamps) {
+  EXPECT_THROW(IntervalClock(0), UsageError);
+  EXPECT_THROW(IntervalClock(-1), UsageError);
+  // 0.3 s intervals, frames every 0.1 s from t = 5: each third frame is its
+  // interval's last, since the next one would fall in the next interval.
+  IntervalClock clock(0.3);
+  std::vector<std::size_t> closedAt;
+  for (std::size_t frame = 0; frame < 10; ++frame) {
+    const Close c = clock.add(5.0 + 0.1 * static_cast<double>(frame));
+    if (c == Close::None) continue;
+    EXPECT_EQ(c, Close::AtThisFrame);
+    closedAt.push_back(frame);
+    EXPECT_EQ(clock.closed().lastFrame, frame);
+    EXPECT_EQ(clock.closed().firstFrame, frame - 2);
+    EXPECT_EQ(clock.closed().index, frame / 3);
+    EXPECT_NEAR(clock.closed().startTime, 5.0 + 0.1 * static_cast<double>(frame - 2), 1e-12);
+    EXPECT_NEAR(clock.closed().endTime, 5.0 + 0.1 * static_cast<double>(frame), 1e-12);
+  }
+  EXPECT_EQ(closedAt, (std::vector<std::size_t>{2, 5, 8}));
+  EXPECT_EQ(clock.frames(), 10u);
+  EXPECT_EQ(clock.openFrames(), 1u);
+  EXPECT_THROW(clock.add(5.0), UsageError);  // time goes backwards
+}
+
+TEST(IntervalRule, DroppedFramesDoNotShiftTheIntervals) {
+  // 30 Hz, 0.5 s: without drops frames 14, 29, 44 close intervals 0, 1, 2.
+  // Frame 14 dropped: frame 15 reveals that interval 0 had ended. Frame 28
+  // dropped: 29 still closes its interval (the period is the shorter gap).
+  IntervalClock clock(0.5);
+  std::vector<std::pair<std::size_t, Close>> closes;
+  std::vector<std::size_t> indexes;
+  for (std::size_t frame = 0; frame < 50; ++frame) {
+    if (frame == 14 || frame == 28) continue;
+    const Close c = clock.add(static_cast<double>(frame) / 30.0);
+    if (c == Close::None) continue;
+    closes.emplace_back(frame, c);
+    indexes.push_back(clock.closed().index);
+  }
+  const std::vector<std::pair<std::size_t, Close>> expected = {
+      {15, Close::BeforeThisFrame}, {29, Close::AtThisFrame}, {44, Close::AtThisFrame}};
+  EXPECT_EQ(closes, expected);
+  EXPECT_EQ(indexes, (std::vector<std::size_t>{0, 1, 2}));
+}
+
+TEST(IntervalRule, AGapSkipsIntervalNumbers) {
+  IntervalClock clock(0.5);
+  EXPECT_EQ(clock.add(0.0), Close::None);
+  EXPECT_EQ(clock.add(0.2), Close::None);
+  EXPECT_EQ(clock.add(2.1), Close::BeforeThisFrame);  // intervals 1 to 3 have no frame
+  EXPECT_EQ(clock.closed().index, 0u);
+  EXPECT_EQ(clock.add(2.6), Close::BeforeThisFrame);  // 2.1 + 1.9 s stays in interval 4: not its last
+  EXPECT_EQ(clock.closed().index, 4u);
+}
+
+TEST(IntervalRule, DecidesTheMostConfidentPairOfEachArm) {
   ConfidenceMap c;
   for (const std::string& n : allPairNames()) c[n] = 0.0;
-  c["left_extended"] = 1.0;
-  c["right_to_head"] = 1.0;
-  IntervalDecision d;
-  std::vector<std::size_t> decidedAt;
-  for (std::size_t frame = 0; frame < 10; ++frame) {
-    if (decider.add(c, d)) {
-      decidedAt.push_back(frame);
-      EXPECT_EQ(d.lastFrame, frame);
-      EXPECT_EQ(d.firstFrame, frame - 2);
-      EXPECT_EQ(d.index, frame / 3);
-      EXPECT_EQ(d.figure, F(E, H));
-    }
-  }
-  EXPECT_EQ(decidedAt, (std::vector<std::size_t>{2, 5, 8}));
-  EXPECT_EQ(decider.frames(), 10u);
+  c["left_extended"] = 3.0;
+  c["right_to_head"] = 1.5;
+  IntervalDecision interval;
+  interval.firstFrame = 10;
+  interval.lastFrame = 12;
+  const IntervalDecision d = decideInterval(interval, c);
+  EXPECT_EQ(d.figure, F(E, H));
+  EXPECT_DOUBLE_EQ(d.leftConfidence, 1.0);  // 3 over 3 frames
+  EXPECT_DOUBLE_EQ(d.rightConfidence, 0.5);
+  EXPECT_EQ(d.firstFrame, 10u);
 }
 
 namespace {
@@ -229,8 +278,9 @@ void registerScriptedPairs(Core& core) {
   }
 }
 
-State::KPtr figureState(const Figure& f) {
+State::KPtr figureState(const Figure& f, double time) {
   State::Ptr s = State::make();
+  s->put<double>(kTimeAspect, time);
   s->put<int>("figure_left", static_cast<int>(poseIndex(f.left)));
   s->put<int>("figure_right", static_cast<int>(poseIndex(f.right)));
   return s;
@@ -250,7 +300,7 @@ TEST_P(DanceModelThreads, ReportsEachCompletePerformanceThroughTheHierarchy) {
   core->setConfidenceFunction([](const std::string&, const State&, const State&) { return 0.0; });
   registerScriptedPairs(*core);
   DanceOptions danceOptions;
-  danceOptions.interval = 5;
+  danceOptions.interval = 0.5;  // 5 frames at 10 Hz
   const DanceModel::Ptr model = DanceModel::registerWith(*core, danceOptions);
   EXPECT_EQ(core->levels(), 2u);
 
@@ -262,37 +312,40 @@ TEST_P(DanceModelThreads, ReportsEachCompletePerformanceThroughTheHierarchy) {
   std::future<DanceDetection> firstDetection = first.get_future();
 
   // Two performances with a partial one in between; each figure held 2
-  // intervals of 5 frames. The model resets the pose pairs after every
-  // decision itself; the test only reads.
+  // intervals of 5 frames at 10 Hz. The model decides on each interval's
+  // last frame and resets the pose pairs itself; the test only reads.
   const Figures full = dance(2);
   const Figures partial(full.begin(), full.begin() + 10);
   const Figures script = concat({full, Figures(2, F(R, R)), partial, full});
-  std::size_t frames = 0;
+  std::size_t frame = 0;
   for (const Figure& f : script) {
-    for (int frame = 0; frame < 5; ++frame) {
-      core->step(figureState(f));
-      ++frames;
+    for (int k = 0; k < 5; ++k) {
+      const double time = static_cast<double>(frame++) / 10.0;
+      core->step(figureState(f, time));
       const ConfidenceMap confidences = core->confidences();
-      if (frames % 5 == 0) {
-        // The decision step ended with the reset of the ten pose pairs.
+      if (frame % 5 == 0) {
+        // An interval's last frame: the model decided, then its ChildReset
+        // reset the ten pose pairs at the end of the step.
         for (const std::string& name : allPairNames()) EXPECT_EQ(confidences.at(name), 0.0) << name;
-        EXPECT_EQ(model->resets(), frames / 5);
-      } else if (frames > 5) {
-        // Between decisions the pairs of the held figure gain 1 per frame.
-        EXPECT_EQ(confidences.at(pairName(Arm::Left, f.left)), static_cast<double>(frames % 5));
       }
+      EXPECT_EQ(model->resets(), frame / 5);
     }
   }
+
   // Only the very first frame has no prediction to evaluate; every later
   // frame adds 1 to the pairs of its figure, so the decisions follow the
   // script exactly.
   EXPECT_EQ(model->decisionCount(), script.size());
   EXPECT_EQ(model->decisionsSince(script.size() - 1).size(), 1u);
   EXPECT_TRUE(model->decisionsSince(script.size()).empty());
-
   const std::vector<IntervalDecision> modelDecisions = model->decisions();
   ASSERT_EQ(modelDecisions.size(), script.size());
-  for (std::size_t i = 0; i < script.size(); ++i) EXPECT_EQ(modelDecisions[i].figure, script[i]);
+  for (std::size_t i = 0; i < script.size(); ++i) {
+    EXPECT_EQ(modelDecisions[i].figure, script[i]) << i;
+    EXPECT_EQ(modelDecisions[i].index, i);
+    EXPECT_EQ(modelDecisions[i].firstFrame, 5 * i);
+  }
+  EXPECT_DOUBLE_EQ(modelDecisions[3].leftConfidence, 1.0);
 
   const std::vector<DanceDetection> detections = model->detections();
   ASSERT_EQ(detections.size(), 2u);
@@ -304,6 +357,9 @@ TEST_P(DanceModelThreads, ReportsEachCompletePerformanceThroughTheHierarchy) {
   EXPECT_EQ(d1.lastInterval, 16u);  // first interval of (to_hip, to_hip)
   EXPECT_EQ(d1.firstFrame, 10u);
   EXPECT_EQ(d1.lastFrame, 84u);
+  EXPECT_NEAR(d1.startTime, 1.0, 1e-12);
+  EXPECT_NEAR(d1.endTime, 8.4, 1e-12);
+  EXPECT_GT(d1.confidence, 0.9);
   EXPECT_EQ(detections[1].number, 2u);
   EXPECT_EQ(detections[1].firstInterval, 18u + 2u + 10u + 2u);
   EXPECT_EQ(detections[1].lastInterval, 18u + 2u + 10u + 16u);

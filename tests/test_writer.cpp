@@ -203,6 +203,34 @@ TEST(CsvSkeletonWriter, RejectsBadRows) {
   EXPECT_EQ(w.rows(), 2u);
 }
 
+TEST(CsvSkeletonWriter, BodyColumnRoundTripsAndAllowsInterleavedTimes) {
+  std::stringstream out;
+  {
+    CsvSkeletonWriter writer(out, {Joint::Head}, {"note"}, {"synthetic"}, true);
+    Skeleton a;
+    a.time = 1.0;
+    a.body = 12;
+    a.set(Joint::Head, Vector3(0, 1, 2));
+    writer.write(a, {"x"});
+    Skeleton b = a;
+    b.time = 0.5;  // another body, earlier
+    b.body = 3;
+    writer.write(b, {"y"});
+  }
+  EXPECT_EQ(out.str(),
+            "# synthetic\ntime,body,head_x,head_y,head_z,note\n"
+            "1.000000,12,0.000000,1.000000,2.000000,x\n"
+            "0.500000,3,0.000000,1.000000,2.000000,y\n");
+  CsvSkeletonReader reader(out, "round trip");
+  Skeleton f;
+  ASSERT_TRUE(reader.next(f));
+  EXPECT_EQ(f.body, 12);
+  ASSERT_TRUE(reader.next(f));
+  EXPECT_EQ(f.body, 3);
+  std::stringstream sink;
+  EXPECT_THROW(CsvSkeletonWriter(sink, {Joint::Head}, {"body"}), UsageError);
+}
+
 }  // namespace
 }  // namespace skeleton
 }  // namespace HAMMER

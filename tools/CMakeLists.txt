@@ -3,3 +3,7 @@
 add_subdirectory(eval)
 add_subdirectory(train)
 add_subdirectory(soak)
+# hammer-live needs the Macarena example's recogniser.
+if(HAMMER_BUILD_LIVE AND HAMMER_BUILD_EXAMPLES)
+  add_subdirectory(live)
+endif()

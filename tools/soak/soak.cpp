@@ -142,12 +142,21 @@ constexpr std::uint64_t kWaitEvery = 1000;
 
 }  // namespace
 
+const char* const kUsage =
+    "usage: hammer_soak [--steps N] [--pairs P] [--faulty F] [--threads T] [--warmup W] "
+    "[--sample S] [--max-growth-kib K] [--help]\n"
+    "exit status: 0 if memory stayed flat after warm-up, 1 if it grew, 2 on bad arguments\n";
+
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+  }
   Options o;
   if (!parse(argc, argv, o)) {
-    std::fprintf(stderr,
-                 "usage: hammer_soak [--steps N] [--pairs P] [--faulty F] [--threads T] [--warmup W] "
-                 "[--sample S] [--max-growth-kib K]\n");
+    std::fputs(kUsage, stderr);
     return 2;
   }
 
