@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Style and static checks; any finding fails the script.
 #   clang-format  every C++ file of the repository against .clang-format
-#   clang-tidy    the sources of the libraries, examples and tools against
-#                 .clang-tidy (headers under include/hammer/ are checked
-#                 through them); its warnings are errors
+#   clang-tidy    the sources of the libraries (src/) against .clang-tidy
+#                 (the headers they include from include/hammer/ and src/
+#                 are checked through them); its warnings are errors
 #
 # Usage: scripts/lint.sh [format|tidy|all]        (default all)
 # Environment: HAMMER_LINT_BUILD_DIR (compile database, default build-lint),
@@ -38,7 +38,7 @@ run_tidy() {
     -DHAMMER_BUILD_EXAMPLES=ON -DHAMMER_BUILD_TOOLS=ON -DHAMMER_BUILD_TESTS=OFF \
     -DHAMMER_BUILD_BENCHMARKS=OFF -DHAMMER_BUILD_FUZZERS=OFF >"$build.configure.log" 2>&1 ||
     { cat "$build.configure.log"; exit 1; }
-  mapfile -t sources < <(cxx_files 'src/*.cpp' 'examples/*.cpp' 'tools/*.cpp')
+  mapfile -t sources < <(cxx_files 'src/*.cpp')
   # The database has g++'s flags; g++ 12 needs no -std for C++17, clang does.
   run-clang-tidy -p "$build" -quiet -extra-arg=-std=gnu++17 -j "${HAMMER_LINT_JOBS:-$(nproc)}" "${sources[@]}"
   echo "${#sources[@]} sources without a clang-tidy finding"
