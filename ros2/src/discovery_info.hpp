@@ -1,0 +1,60 @@
+#pragma once
+
+/** @file
+ * ROS 2's graph information: what makes `ros2 node list` show the bridge.
+ *
+ * Every ROS 2 participant publishes, on the DDS topic `ros_discovery_info`
+ * (no `rt/` prefix, reliable, transient local, keep last 1), one
+ * `rmw_dds_common/msg/ParticipantEntitiesInfo`: its own Gid and, per node
+ * it hosts, the node's namespace and name and the Gids of the node's
+ * readers and writers. A Gid holds the entity's 16-byte DDS GUID followed
+ * by 8 zero bytes (the 24-byte Gid of ROS 2 Humble and Iron).
+ *
+ * Thread safety: build it, add the entities, then publish() from one thread.
+ */
+
+#include <string>
+#include <vector>
+
+#include "dds.hpp"
+#include "rmw_dds_common/msg/dds_/ParticipantEntitiesInfo_.h"
+
+namespace HAMMER {
+namespace ros2 {
+
+/** The DDS topic ROS 2 exchanges its graph information on. */
+constexpr const char* kDiscoveryInfoTopic = "ros_discovery_info";
+
+/** One node of one participant, as ros_discovery_info describes it. */
+class DiscoveryInfo {
+ public:
+  /**
+   * @param nodeNamespace e.g. "/"
+   * @param nodeName e.g. "hammer_ros2"
+   * @throws UsageError if either is longer than ROS 2's 256 characters
+   * @throws DdsError if the writer cannot be created
+   */
+  DiscoveryInfo(Participant& participant, const std::string& nodeNamespace, const std::string& nodeName);
+
+  /** Lists @p reader as one of the node's subscriptions. */
+  void addReader(dds_entity_t reader);
+  /** Lists @p writer as one of the node's publishers. */
+  void addWriter(dds_entity_t writer);
+
+  /** Publishes the participant's entities (again); @throws DdsError */
+  void publish();
+
+  /** The Gid ROS 2 gives a GUID: the 16 bytes, then zeros. */
+  static rmw_dds_common_msg_dds__Gid_ gidOf(const Guid& guid);
+
+ private:
+  Participant& participant_;
+  std::string namespace_;
+  std::string name_;
+  dds_entity_t writer_ = 0;
+  std::vector<rmw_dds_common_msg_dds__Gid_> readers_;
+  std::vector<rmw_dds_common_msg_dds__Gid_> writers_;
+};
+
+}  // namespace ros2
+}  // namespace HAMMER

@@ -1,0 +1,87 @@
+#pragma once
+
+/** @file
+ * Body-tracking messages → HAMMER skeleton frames.
+ *
+ * Two inputs:
+ * - `visualization_msgs/MarkerArray` as the Azure Kinect ROS driver
+ *   publishes it on `/body_tracking_data`: one SPHERE marker per joint of
+ *   every tracked body, `id = body_id * 100 + joint_index` (the joint index
+ *   of the Azure Kinect Body Tracking SDK, `k4abt_joint_id_t`, 0..31), the
+ *   position in metres in the depth camera's frame (x right, y down, z away
+ *   from the camera, as the sensor sees it);
+ * - `hammer_msgs/Skeleton`: joint names as skeleton::jointName() spells them,
+ *   positions already in HAMMER's frame.
+ *
+ * HAMMER's frame is the Kinect v1 skeleton space (y up, z away from the
+ * sensor, x to the sensor's left: docs/recording_format.md), so an Azure
+ * Kinect position (x, y, z) becomes (-x, -y, z): a half turn about the
+ * optical axis, which keeps every angle and every left and right.
+ *
+ * Whatever a message holds, the conversion never throws on its content: a
+ * joint it cannot use (non-finite or out-of-range position, unknown joint
+ * id or name, duplicate) is left untracked and described in the problems
+ * list, and the rest of the message is used.
+ *
+ * Thread safety: free functions on their arguments only.
+ */
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <hammer/skeleton/skeleton.hpp>
+
+#include "hammer_msgs/msg/dds_/Skeleton_.h"
+#include "visualization_msgs/msg/dds_/MarkerArray_.h"
+
+namespace HAMMER {
+namespace ros2 {
+
+/** Number of joints of the Azure Kinect Body Tracking SDK (K4ABT_JOINT_COUNT). */
+constexpr int kAzureKinectJointCount = 32;
+
+/** Azure Kinect marker ids: body_id * kMarkerIdsPerBody + joint index. */
+constexpr int kMarkerIdsPerBody = 100;
+
+/** A coordinate farther than this from the sensor (metres) is out of range. */
+constexpr double kMaxCoordinate = 100.0;
+
+/** One joint of the Azure Kinect Body Tracking SDK and where HAMMER puts it. */
+struct AzureKinectJoint {
+  const char* name;       ///< the SDK's name, e.g. "ELBOW_LEFT"
+  bool mapped;            ///< false: HAMMER has no such joint, the marker is ignored
+  skeleton::Joint joint;  ///< the HAMMER joint when mapped
+};
+
+/** The 32 Azure Kinect joints by index (the table of docs/ros2.md). */
+const std::array<AzureKinectJoint, kAzureKinectJointCount>& azureKinectJoints();
+
+/** The frame of one body in one message. */
+struct BodyFrame {
+  std::string body;         ///< body id as the message names it ("3", "bdy_a1")
+  std::string frameId;      ///< header.frame_id of the message
+  skeleton::Skeleton frame; ///< time = header stamp in seconds
+};
+
+/**
+ * The bodies of one MarkerArray, in order of first appearance. Markers
+ * with an action other than ADD are ignored; a body's time is the stamp of
+ * its first marker.
+ * @param problems receives one line per joint or marker that was not used
+ */
+std::vector<BodyFrame> framesFromMarkers(const visualization_msgs_msg_dds__MarkerArray_& message,
+                                         std::vector<std::string>& problems);
+
+/**
+ * The one body of a hammer_msgs/Skeleton; no frame if the message is
+ * unusable as a whole (sequences of different lengths, bad stamp).
+ */
+std::vector<BodyFrame> framesFromSkeleton(const hammer_msgs_msg_dds__Skeleton_& message,
+                                          std::vector<std::string>& problems);
+
+/** Seconds of a ROS time; false if nanosec is not below 10^9. */
+bool secondsOf(int32_t sec, uint32_t nanosec, double& seconds);
+
+}  // namespace ros2
+}  // namespace HAMMER
