@@ -292,3 +292,11 @@ if(HAMMER_BUILD_FUZZERS)
     target_link_options(fuzz_${hammer_fuzz_target} PRIVATE -fsanitize=fuzzer)
   endforeach()
 endif()
+
+# ------------------------------------------------------------ ROS 2 bridge
+# hammer_ros2 and hammer-ros2 on Cyclone DDS (ros2/CMakeLists.txt, docs/ros2.md).
+find_package(CycloneDDS 0.10 QUIET)
+option(HAMMER_WITH_ROS2 "Build the ROS 2 bridge (needs Cyclone DDS; its tests need Fast DDS)" ${CycloneDDS_FOUND})
+if(HAMMER_WITH_ROS2)
+  add_subdirectory(ros2)
+endif()

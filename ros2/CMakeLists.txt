@@ -89,13 +89,77 @@ target_link_libraries(hammer_ros2
   PUBLIC hammer_ros2_types hammer_macarena hammer_skeleton hammer
   PRIVATE hammer_build_flags)
 
+
+
 add_executable(hammer-ros2 src/main.cpp)
 target_link_libraries(hammer-ros2 PRIVATE hammer_ros2 hammer_build_flags)
 install(TARGETS hammer-ros2 RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-if(HAMMER_BUILD_TESTS)
-  add_subdirectory(tests)
+# ----------------------------------------------------------------------- tests
+# The bridge is tested against an independent DDS implementation: a peer on
+# Fast DDS whose types fastddsgen generates from the same IDL files. No
+# -typeobject: Cyclone DDS 0.10 drops readers of Fast DDS writers that send
+# XTypes type objects, and ROS 2's Fast DDS layer sends none either. -cs: IDL
+# identifiers are case-insensitive, but ROS 2 names a field like its type
+# (rmw_dds_common::msg::dds_::Gid_ gid_).
+if(HAMMER_BUILD_TESTS OR HAMMER_BUILD_BENCHMARKS)
+  find_package(fastrtps 2.9 REQUIRED)
+  find_program(HAMMER_FASTDDSGEN fastddsgen REQUIRED)
+  # fastddsgen writes every type of one run into one directory and includes
+  # another package's type as "<pkg>/msg/dds_/<Type>_.h": the headers are
+  # also copied into that layout so that those includes resolve.
+  set(peer_flat ${CMAKE_CURRENT_BINARY_DIR}/generated/fastdds)
+  set(peer_tree ${CMAKE_CURRENT_BINARY_DIR}/generated/fastdds_include)
+  set(peer_outputs "")
+  set(peer_sources "")
+  set(peer_copies "")
+  foreach(interface IN LISTS hammer_ros2_interfaces)
+    get_filename_component(dir ${interface} DIRECTORY)
+    get_filename_component(name ${interface} NAME)
+    foreach(suffix _.h _.cxx _PubSubTypes.h _PubSubTypes.cxx)
+      list(APPEND peer_outputs ${peer_flat}/${name}${suffix})
+    endforeach()
+    list(APPEND peer_sources ${peer_flat}/${name}_.cxx ${peer_flat}/${name}_PubSubTypes.cxx)
+    foreach(suffix _.h _PubSubTypes.h)
+      list(APPEND peer_copies COMMAND ${CMAKE_COMMAND} -E copy ${peer_flat}/${name}${suffix}
+        ${peer_tree}/${dir}/dds_/${name}${suffix})
+    endforeach()
+  endforeach()
+  add_custom_command(
+    OUTPUT ${peer_outputs}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${peer_flat}
+    COMMAND ${HAMMER_FASTDDSGEN} -replace -cs -I ${hammer_ros2_idl_dir} -d ${peer_flat} ${hammer_ros2_idl_files}
+    ${peer_copies}
+    DEPENDS ${hammer_ros2_idl_files}
+    COMMENT "fastddsgen (Fast DDS types of the test peer)"
+    VERBATIM)
+  add_library(hammer_ros2_fastdds_types STATIC ${peer_sources})
+  target_include_directories(hammer_ros2_fastdds_types PUBLIC ${peer_flat} ${peer_tree})
+  target_link_libraries(hammer_ros2_fastdds_types PUBLIC fastrtps fastcdr)
+  # Generated code: compiled as generated, without HAMMER's warning flags.
+  target_compile_options(hammer_ros2_fastdds_types PRIVATE -w)
+  set_target_properties(hammer_ros2_fastdds_types PROPERTIES CXX_STANDARD 17)
+
+  # The peer: a Fast DDS participant on 127.0.0.1, typed writers and readers,
+  # and the recording published as Azure Kinect markers.
+  add_library(hammer_ros2_peer STATIC tests/fastdds_peer.cpp tests/bridge_process.cpp)
+  target_include_directories(hammer_ros2_peer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_link_libraries(hammer_ros2_peer
+    PUBLIC hammer_ros2_fastdds_types hammer_macarena hammer_skeleton hammer
+    PRIVATE hammer_build_flags)
 endif()
-if(HAMMER_BUILD_BENCHMARKS)
-  add_subdirectory(benchmarks)
+
+if(HAMMER_BUILD_TESTS)
+  hammer_add_test(test_ros2_idl SOURCES tests/test_ros2_idl.cpp LIBS hammer LABELS ros2)
+  target_compile_definitions(test_ros2_idl PRIVATE
+    HAMMER_ROS2_IDL_DIR="${hammer_ros2_idl_dir}"
+    HAMMER_ROS2_MSG_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  hammer_add_test(test_ros2_markers SOURCES tests/test_ros2_markers.cpp LIBS hammer_ros2 LABELS ros2)
+  hammer_add_test(test_ros2_bridge SOURCES tests/test_ros2_bridge.cpp LIBS hammer_ros2_peer LABELS ros2)
+  target_compile_definitions(test_ros2_bridge PRIVATE HAMMER_ROS2_BRIDGE="$<TARGET_FILE:hammer-ros2>")
+  add_dependencies(test_ros2_bridge hammer-ros2)
+  set_tests_properties(test_ros2_bridge PROPERTIES TIMEOUT 120)
+  add_test(NAME hammer_ros2_help COMMAND hammer-ros2 --help)
+  set_tests_properties(hammer_ros2_help PROPERTIES LABELS ros2
+    PASS_REGULAR_EXPRESSION "hammer_msgs/Event")
 endif()

@@ -81,7 +81,9 @@ const std::array<AzureKinectJoint, kAzureKinectJointCount>& azureKinectJoints() 
 
 bool secondsOf(int32_t sec, uint32_t nanosec, double& seconds) {
   if (nanosec >= kNanosecondsPerSecond) return false;
-  seconds = static_cast<double>(sec) + static_cast<double>(nanosec) * 1e-9;
+  // One correctly rounded division of exact integers: the nearest double to
+  // the time, the same value a recording's decimal text parses to.
+  seconds = static_cast<double>(static_cast<long long>(sec) * 1000000000LL + nanosec) / 1e9;
   return true;
 }
 

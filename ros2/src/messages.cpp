@@ -36,14 +36,11 @@ builtin_interfaces_msg_dds__Time_ rosTime(double seconds) {
     t.sec_ = std::numeric_limits<int32_t>::max();
     return t;
   }
-  double whole = std::floor(seconds);
-  double nanos = std::round((seconds - whole) * 1e9);
-  if (nanos >= 1e9) {
-    whole += 1;
-    nanos -= 1e9;
-  }
-  t.sec_ = static_cast<int32_t>(whole);
-  t.nanosec_ = static_cast<uint32_t>(nanos);
+  // Whole nanoseconds first: a time written with up to 9 decimals survives
+  // the round trip through (sec, nanosec) exactly (see secondsOf()).
+  const long long ns = std::llround(seconds * 1e9);
+  t.sec_ = static_cast<int32_t>(ns / 1000000000LL);
+  t.nanosec_ = static_cast<uint32_t>(ns % 1000000000LL);
   return t;
 }
 

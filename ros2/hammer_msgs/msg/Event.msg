@@ -1,0 +1,24 @@
+# One thing HAMMER's recognisers tell about one tracked body, published on
+# /hammer/events. header.stamp is the timestamp of the last skeleton frame
+# the event covers (the input's own stamp).
+
+string KIND_DECISION="decision"
+string KIND_DETECTION="detection"
+string KIND_REJECTED="rejected"
+string KIND_ENTERED="entered"
+string KIND_RETIRED="retired"
+
+std_msgs/Header header
+# The body as the input names it: the Azure Kinect body id in decimal, the
+# hammer_msgs/Skeleton body_id, or the ROS4HRI body id. Empty for input
+# rejected before a body was known.
+string body_id
+# One of the KIND_* values: a per-interval decision, a recognised whole
+# action, input that could not be used, a body whose models were created or
+# retired.
+string kind
+# decision: the pose pair or gesture state; detection: the action's name;
+# rejected: what was wrong; entered/retired: why.
+string label
+# How clearly the winner won, in [0, 1]; 0 for the lifecycle and rejected kinds.
+float64 confidence

@@ -1,0 +1,173 @@
+#pragma once
+
+/** @file
+ * The ROS 2 bridge: one more live source and one more event sink.
+ *
+ *      /body_tracking_data (MarkerArray) ─┐                  ┌─> /hammer/events (Event)
+ *      or /hammer/skeleton (Skeleton) ────┼─> Bridge::source()  Bridge::sink() ─┼─> /hammer/confidences
+ *      /humans/bodies/tracked (IdsList) ──┘   (live::PushSource)  (live::EventSink)  └─> ros_discovery_info
+ *                                                  │                    ^
+ *                                                  v                    │
+ *                                           live::BodyRouter ── banks ──┘
+ *
+ * A thread of the bridge waits on the DDS readers, converts each message
+ * (markers.hpp) and pushes one frame per body into source(); the caller
+ * runs the router on it (live::run) with sink() among its sinks, so the
+ * recognisers are the live ones, not a second runtime. Input that cannot be
+ * used is reported through the source (a ParseError naming the topic, the
+ * message number and what was wrong), and the bridge goes on.
+ *
+ * The body list (hri_msgs/IdsList, ROS4HRI) gates bodies: once a list has
+ * arrived, only the bodies it names are passed on, so a body dropped from
+ * the list gets no more frames and the router retires it after its absence
+ * time; a body that reappears gets a new bank.
+ *
+ * Thread safety: start() and stop() from one thread; source() is read by
+ * one consumer (the router); sink() is called by the router's thread;
+ * trajectoryWriter() may publish from any thread.
+ */
+
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+
+#include <hammer/live/events.hpp>
+#include <hammer/live/source.hpp>
+
+#include "dds.hpp"
+#include "discovery_info.hpp"
+#include "markers.hpp"
+#include "messages.hpp"
+
+namespace HAMMER {
+namespace ros2 {
+
+/** Which message the bridge reads skeletons from. */
+enum class InputKind {
+  Markers,  ///< visualization_msgs/MarkerArray (Azure Kinect ROS driver)
+  Skeleton  ///< hammer_msgs/Skeleton
+};
+
+/** Settings of a Bridge; the defaults are what hammer-ros2 --help lists. */
+struct BridgeOptions {
+  DomainOptions domain;
+  InputKind input = InputKind::Markers;
+  std::string markersTopic = "/body_tracking_data";
+  std::string skeletonTopic = "/hammer/skeleton";
+  std::string bodiesTopic = "/humans/bodies/tracked";
+  std::string eventsTopic = "/hammer/events";
+  std::string confidencesTopic = "/hammer/confidences";
+  /** Empty: no trajectory writer. */
+  std::string trajectoryTopic = "/hammer/joint_trajectory";
+  /** QoS of the skeleton input (the Azure Kinect driver publishes reliable). */
+  QosProfile inputQos = QosProfile::rosDefault(10);
+  /** QoS of every output and of the body list. */
+  QosProfile outputQos = QosProfile::rosDefault(10);
+  std::string nodeName = "hammer_ros2";
+  std::string nodeNamespace = "/";
+  /** Queue between the DDS thread and the router (live::PushSource). */
+  live::SourceOptions queue;
+};
+
+/**
+ * Body ids of ROS messages (strings) ↔ HAMMER body ids (integers). A
+ * decimal id ("3") is that integer; any other string ("bdy_a1") gets one
+ * from 2^40 up, the same for as long as the bridge runs.
+ * Thread safety: every function may be called from any thread.
+ */
+class BodyIds {
+ public:
+  std::int64_t toHammer(const std::string& name);
+  /** The name @p id was made from; its decimal form if none. */
+  std::string toRos(std::int64_t id) const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::string, std::int64_t> ids_;
+  std::map<std::int64_t, std::string> names_;
+  std::int64_t next_ = std::int64_t(1) << 40;
+};
+
+/** Publishes what the router tells: events, confidences and lifecycle (see the file comment). */
+class DdsEventSink : public live::EventSink {
+ public:
+  /** Writers and ids must outlive the sink; @p confidences may be null. */
+  DdsEventSink(EventWriter& events, ConfidencesWriter* confidences, BodyIds& ids);
+  void event(const live::Event& event) override;
+  void bodyEntered(std::int64_t body, double time) override;
+  void bodyRetired(std::int64_t body, double lastSeen, double now, live::RetireReason reason) override;
+  void malformed(const ParseError& error) override;
+
+ private:
+  EventWriter& events_;
+  ConfidencesWriter* confidences_;
+  BodyIds& ids_;
+};
+
+/** The bridge (see the file comment). */
+class Bridge {
+ public:
+  /**
+   * Joins the domain and creates every reader and writer, then publishes
+   * the node's entities on ros_discovery_info.
+   * @throws DdsError, UsageError (bad topic name)
+   */
+  explicit Bridge(const BridgeOptions& options);
+  /** stop() */
+  ~Bridge();
+  Bridge(const Bridge&) = delete;
+  Bridge& operator=(const Bridge&) = delete;
+
+  /** Starts the thread that reads the DDS topics into source(). */
+  void start();
+  /** Stops that thread and finishes source() (its queued frames are still handed out). Idempotent. */
+  void stop();
+
+  live::SkeletonSource& source() { return source_; }
+  live::EventSink& sink() { return sink_; }
+  /** The trajectory writer; null if BridgeOptions::trajectoryTopic is empty. */
+  TrajectoryWriter* trajectoryWriter() { return trajectory_.get(); }
+  BodyIds& bodyIds() { return ids_; }
+  const BridgeOptions& options() const { return options_; }
+  /** The participant's GUID (as ros_discovery_info lists it). */
+  Guid guid() const { return participant_.guid(); }
+
+  /** Messages read so far on the skeleton input. */
+  std::uint64_t messages() const { return messages_.load(); }
+
+ private:
+  void readLoop();
+  void takeInput();
+  void takeBodies();
+  void pass(std::vector<BodyFrame>& frames, live::Clock::time_point arrival);
+
+  BridgeOptions options_;
+  Participant participant_;
+  BodyIds ids_;
+  live::PushSource source_;
+  std::unique_ptr<EventWriter> events_;
+  std::unique_ptr<ConfidencesWriter> confidences_;
+  std::unique_ptr<TrajectoryWriter> trajectory_;
+  std::unique_ptr<DiscoveryInfo> discovery_;
+  DdsEventSink sink_;
+  std::string inputTopic_;  // DDS name, for messages
+  dds_entity_t inputReader_ = 0;
+  dds_entity_t bodiesReader_ = 0;
+  Entity waitset_;
+  dds_entity_t stopCondition_ = 0;
+  std::thread thread_;
+  std::atomic<std::uint64_t> messages_{0};
+  // Read and written by the DDS thread only.
+  bool haveBodyList_ = false;
+  std::set<std::string> trackedBodies_;
+  std::set<std::string> gatedBodies_;  // bodies whose frames were held back, for one notice each
+  std::uint64_t bodyLists_ = 0;
+};
+
+}  // namespace ros2
+}  // namespace HAMMER

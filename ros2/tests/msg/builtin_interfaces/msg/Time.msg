@@ -1,0 +1,3 @@
+# builtin_interfaces/msg/Time: the fields of the definition the bridge speaks (ROS 2 Humble), comments removed.
+int32 sec
+uint32 nanosec
