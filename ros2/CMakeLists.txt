@@ -86,8 +86,8 @@ add_library(hammer_ros2 STATIC
 add_library(hammer::ros2 ALIAS hammer_ros2)
 target_include_directories(hammer_ros2 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hammer_ros2
-  PUBLIC hammer_ros2_types hammer_macarena hammer_skeleton hammer
-  PRIVATE hammer_build_flags)
+  PUBLIC hammer_macarena hammer_skeleton hammer CycloneDDS::ddsc
+  PRIVATE hammer_ros2_types hammer_build_flags)
 
 
 
@@ -154,7 +154,10 @@ if(HAMMER_BUILD_TESTS)
   target_compile_definitions(test_ros2_idl PRIVATE
     HAMMER_ROS2_IDL_DIR="${hammer_ros2_idl_dir}"
     HAMMER_ROS2_MSG_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-  hammer_add_test(test_ros2_markers SOURCES tests/test_ros2_markers.cpp LIBS hammer_ros2 LABELS ros2)
+  hammer_add_test(test_ros2_markers SOURCES tests/test_ros2_markers.cpp LIBS hammer_ros2 hammer_ros2_types LABELS ros2)
+  # Both DDS implementations in one process, on 127.0.0.1.
+  hammer_add_test(test_ros2_wire SOURCES tests/test_ros2_wire.cpp LIBS hammer_ros2 hammer_ros2_peer LABELS ros2)
+  set_tests_properties(test_ros2_wire PROPERTIES TIMEOUT 60)
   hammer_add_test(test_ros2_bridge SOURCES tests/test_ros2_bridge.cpp LIBS hammer_ros2_peer LABELS ros2)
   target_compile_definitions(test_ros2_bridge PRIVATE HAMMER_ROS2_BRIDGE="$<TARGET_FILE:hammer-ros2>")
   add_dependencies(test_ros2_bridge hammer-ros2)

@@ -1,7 +1,5 @@
 #include "bridge.hpp"
 
-#include <cerrno>
-#include <cstdlib>
 #include <vector>
 
 #include "hammer_msgs/msg/dds_/Skeleton_.h"
@@ -15,16 +13,6 @@ namespace {
 
 // Samples taken per dds_take; the loop takes again until the reader is empty.
 constexpr uint32_t kTakeBatch = 16;
-
-bool parseDecimal(const std::string& s, std::int64_t& value) {
-  if (s.empty() || s.size() > 18) return false;
-  for (const char c : s) {
-    if (c < '0' || c > '9') return false;
-  }
-  if (s.size() > 1 && s[0] == '0') return false;  // "007" would not round-trip
-  value = std::strtoll(s.c_str(), nullptr, 10);
-  return true;
-}
 
 // Takes every sample of @p reader and calls @p use on each valid one; the
 // loan is returned even if @p use throws.
@@ -50,25 +38,6 @@ void takeAll(dds_entity_t reader, Use&& use) {
 }
 
 }  // namespace
-
-// ------------------------------------------------------------------- BodyIds
-
-std::int64_t BodyIds::toHammer(const std::string& name) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto it = ids_.find(name);
-  if (it != ids_.end()) return it->second;
-  std::int64_t id = 0;
-  if (!parseDecimal(name, id)) id = next_++;
-  ids_.emplace(name, id);
-  names_.emplace(id, name);
-  return id;
-}
-
-std::string BodyIds::toRos(std::int64_t id) const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto it = names_.find(id);
-  return it != names_.end() ? it->second : std::to_string(id);
-}
 
 // -------------------------------------------------------------- DdsEventSink
 
@@ -139,10 +108,10 @@ Bridge::Bridge(const BridgeOptions& options)
       sink_(*events_, confidences_.get(), ids_) {
   if (options.input == InputKind::Markers) {
     inputTopic_ = ddsTopicName(options.markersTopic);
-    inputReader_ = participant_.createReader(visualization_msgs_msg_dds__MarkerArray__desc, inputTopic_, options.inputQos);
+    inputReader_ = participant_.createReader(markerArrayType(), inputTopic_, options.inputQos);
   } else {
     inputTopic_ = ddsTopicName(options.skeletonTopic);
-    inputReader_ = participant_.createReader(hammer_msgs_msg_dds__Skeleton__desc, inputTopic_, options.inputQos);
+    inputReader_ = participant_.createReader(skeletonType(), inputTopic_, options.inputQos);
   }
   if (!options.bodiesTopic.empty()) {
     bodiesReader_ = participant_.createReader(hri_msgs_msg_dds__IdsList__desc, ddsTopicName(options.bodiesTopic),

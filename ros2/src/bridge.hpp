@@ -74,25 +74,6 @@ struct BridgeOptions {
   live::SourceOptions queue;
 };
 
-/**
- * Body ids of ROS messages (strings) ↔ HAMMER body ids (integers). A
- * decimal id ("3") is that integer; any other string ("bdy_a1") gets one
- * from 2^40 up, the same for as long as the bridge runs.
- * Thread safety: every function may be called from any thread.
- */
-class BodyIds {
- public:
-  std::int64_t toHammer(const std::string& name);
-  /** The name @p id was made from; its decimal form if none. */
-  std::string toRos(std::int64_t id) const;
-
- private:
-  mutable std::mutex mutex_;
-  std::map<std::string, std::int64_t> ids_;
-  std::map<std::int64_t, std::string> names_;
-  std::int64_t next_ = std::int64_t(1) << 40;
-};
-
 /** Publishes what the router tells: events, confidences and lifecycle (see the file comment). */
 class DdsEventSink : public live::EventSink {
  public:

@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "rmw_dds_common/msg/dds_/ParticipantEntitiesInfo_.h"
+
 namespace HAMMER {
 namespace ros2 {
 
@@ -26,13 +28,22 @@ DiscoveryInfo::DiscoveryInfo(Participant& participant, const std::string& nodeNa
                                       QosProfile::latched());
 }
 
-rmw_dds_common_msg_dds__Gid_ DiscoveryInfo::gidOf(const Guid& guid) {
-  rmw_dds_common_msg_dds__Gid_ gid;
-  static_assert(sizeof gid.data_ == 24, "ROS 2 Humble's Gid has 24 bytes");
-  std::memset(gid.data_, 0, sizeof gid.data_);
-  std::memcpy(gid.data_, guid.data(), guid.size());
+DiscoveryInfo::Gid DiscoveryInfo::gidOf(const Guid& guid) {
+  Gid gid{};
+  std::memcpy(gid.data(), guid.data(), guid.size());
   return gid;
 }
+
+namespace {
+
+std::vector<rmw_dds_common_msg_dds__Gid_> wireGids(const std::vector<DiscoveryInfo::Gid>& gids) {
+  static_assert(sizeof(rmw_dds_common_msg_dds__Gid_) == sizeof(DiscoveryInfo::Gid), "a Gid is its 24 bytes");
+  std::vector<rmw_dds_common_msg_dds__Gid_> out(gids.size());
+  for (std::size_t i = 0; i < gids.size(); ++i) std::memcpy(out[i].data_, gids[i].data(), gids[i].size());
+  return out;
+}
+
+}  // namespace
 
 void DiscoveryInfo::addReader(dds_entity_t reader) { readers_.push_back(gidOf(Participant::guidOf(reader))); }
 
@@ -44,12 +55,15 @@ void DiscoveryInfo::publish() {
   copyBounded(node.node_name_, name_, "node name");
   // The sequences borrow the vectors' storage: dds_write serialises the
   // sample before returning and never frees a buffer without _release.
-  node.reader_gid_seq_ = {static_cast<uint32_t>(readers_.size()), static_cast<uint32_t>(readers_.size()),
-                          readers_.data(), false};
-  node.writer_gid_seq_ = {static_cast<uint32_t>(writers_.size()), static_cast<uint32_t>(writers_.size()),
-                          writers_.data(), false};
+  std::vector<rmw_dds_common_msg_dds__Gid_> readers = wireGids(readers_);
+  std::vector<rmw_dds_common_msg_dds__Gid_> writers = wireGids(writers_);
+  node.reader_gid_seq_ = {static_cast<uint32_t>(readers.size()), static_cast<uint32_t>(readers.size()),
+                          readers.data(), false};
+  node.writer_gid_seq_ = {static_cast<uint32_t>(writers.size()), static_cast<uint32_t>(writers.size()),
+                          writers.data(), false};
   rmw_dds_common_msg_dds__ParticipantEntitiesInfo_ info;
-  info.gid_ = gidOf(participant_.guid());
+  const Gid own = gidOf(participant_.guid());
+  std::memcpy(info.gid_.data_, own.data(), own.size());
   info.node_entities_info_seq_ = {1, 1, &node, false};
   write(writer_, &info, kDiscoveryInfoTopic);
 }

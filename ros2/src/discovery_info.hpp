@@ -13,11 +13,12 @@
  * Thread safety: build it, add the entities, then publish() from one thread.
  */
 
+#include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "dds.hpp"
-#include "rmw_dds_common/msg/dds_/ParticipantEntitiesInfo_.h"
 
 namespace HAMMER {
 namespace ros2 {
@@ -44,16 +45,18 @@ class DiscoveryInfo {
   /** Publishes the participant's entities (again); @throws DdsError */
   void publish();
 
+  /** rmw_dds_common/Gid of ROS 2 Humble and Iron. */
+  typedef std::array<std::uint8_t, 24> Gid;
   /** The Gid ROS 2 gives a GUID: the 16 bytes, then zeros. */
-  static rmw_dds_common_msg_dds__Gid_ gidOf(const Guid& guid);
+  static Gid gidOf(const Guid& guid);
 
  private:
   Participant& participant_;
   std::string namespace_;
   std::string name_;
   dds_entity_t writer_ = 0;
-  std::vector<rmw_dds_common_msg_dds__Gid_> readers_;
-  std::vector<rmw_dds_common_msg_dds__Gid_> writers_;
+  std::vector<Gid> readers_;
+  std::vector<Gid> writers_;
 };
 
 }  // namespace ros2

@@ -2,7 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
+
+#include "hammer_msgs/msg/dds_/Skeleton_.h"
+#include "visualization_msgs/msg/dds_/MarkerArray_.h"
 
 namespace HAMMER {
 namespace ros2 {
@@ -33,6 +37,16 @@ std::string positionProblem(const skeleton::Vector3& p) {
 }
 
 const char* text(const char* s) { return s != nullptr ? s : ""; }
+
+bool parseDecimal(const std::string& s, std::int64_t& value) {
+  if (s.empty() || s.size() > 18) return false;
+  for (const char c : s) {
+    if (c < '0' || c > '9') return false;
+  }
+  if (s.size() > 1 && s[0] == '0') return false;  // "007" would not round-trip
+  value = std::strtoll(s.c_str(), nullptr, 10);
+  return true;
+}
 
 }  // namespace
 
@@ -78,6 +92,27 @@ const std::array<AzureKinectJoint, kAzureKinectJointCount>& azureKinectJoints() 
   }};
   return table;
 }
+
+std::int64_t BodyIds::toHammer(const std::string& name) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = ids_.find(name);
+  if (it != ids_.end()) return it->second;
+  std::int64_t id = 0;
+  if (!parseDecimal(name, id)) id = next_++;
+  ids_.emplace(name, id);
+  names_.emplace(id, name);
+  return id;
+}
+
+std::string BodyIds::toRos(std::int64_t id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = names_.find(id);
+  return it != names_.end() ? it->second : std::to_string(id);
+}
+
+const dds_topic_descriptor_t& markerArrayType() { return visualization_msgs_msg_dds__MarkerArray__desc; }
+
+const dds_topic_descriptor_t& skeletonType() { return hammer_msgs_msg_dds__Skeleton__desc; }
 
 bool secondsOf(int32_t sec, uint32_t nanosec, double& seconds) {
   if (nanosec >= kNanosecondsPerSecond) return false;
@@ -128,8 +163,8 @@ std::vector<BodyFrame> framesFromMarkers(const visualization_msgs_msg_dds__Marke
     if (!joint.mapped) continue;
     skeleton::Skeleton& frame = frames[found->second].frame;
     const auto& p = m.pose_.position_;
-    const skeleton::Vector3 position(-p.x_, -p.y_, p.z_);
-    const std::string problem = positionProblem(position);
+    // Checked as the message has it, so that the report shows the values sent.
+    const std::string problem = positionProblem(skeleton::Vector3(p.x_, p.y_, p.z_));
     if (!problem.empty()) {
       problems.push_back(where + ", body " + std::to_string(body) + " " + joint.name + ": " + problem +
                          "; joint left untracked");
@@ -139,7 +174,7 @@ std::vector<BodyFrame> framesFromMarkers(const visualization_msgs_msg_dds__Marke
       problems.push_back(where + ", body " + std::to_string(body) + " " + joint.name +
                          ": duplicate joint; the later marker is used");
     }
-    frame.set(joint.joint, position);
+    frame.set(joint.joint, skeleton::Vector3(-p.x_, -p.y_, p.z_));
   }
   return frames;
 }

@@ -27,13 +27,21 @@
  */
 
 #include <array>
+#include <cstdint>
+#include <map>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include <hammer/skeleton/skeleton.hpp>
 
-#include "hammer_msgs/msg/dds_/Skeleton_.h"
-#include "visualization_msgs/msg/dds_/MarkerArray_.h"
+#include <dds/dds.h>
+
+// The generated C types, declared only: HAMMER's headers never include
+// generated ones, so that a program may also include another DDS
+// implementation's types of the same names (the Fast DDS test peer does).
+struct visualization_msgs_msg_dds__MarkerArray_;
+struct hammer_msgs_msg_dds__Skeleton_;
 
 namespace HAMMER {
 namespace ros2 {
@@ -79,6 +87,30 @@ std::vector<BodyFrame> framesFromMarkers(const visualization_msgs_msg_dds__Marke
  */
 std::vector<BodyFrame> framesFromSkeleton(const hammer_msgs_msg_dds__Skeleton_& message,
                                           std::vector<std::string>& problems);
+
+/**
+ * Body ids of ROS messages (strings) ↔ HAMMER body ids (integers). A
+ * decimal id ("3") is that integer; any other string ("bdy_a1") gets one
+ * from 2^40 up, the same for as long as the bridge runs.
+ * Thread safety: every function may be called from any thread.
+ */
+class BodyIds {
+ public:
+  std::int64_t toHammer(const std::string& name);
+  /** The name @p id was made from; its decimal form if none. */
+  std::string toRos(std::int64_t id) const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::string, std::int64_t> ids_;
+  std::map<std::int64_t, std::string> names_;
+  std::int64_t next_ = std::int64_t(1) << 40;
+};
+
+/** The DDS type visualization_msgs::msg::dds_::MarkerArray_. */
+const dds_topic_descriptor_t& markerArrayType();
+/** The DDS type hammer_msgs::msg::dds_::Skeleton_. */
+const dds_topic_descriptor_t& skeletonType();
 
 /** Seconds of a ROS time; false if nanosec is not below 10^9. */
 bool secondsOf(int32_t sec, uint32_t nanosec, double& seconds);

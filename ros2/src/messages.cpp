@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "builtin_interfaces/msg/dds_/Time_.h"
 #include "hammer_msgs/msg/dds_/Confidences_.h"
 #include "hammer_msgs/msg/dds_/Event_.h"
 #include "trajectory_msgs/msg/dds_/JointTrajectory_.h"
@@ -11,6 +12,11 @@ namespace HAMMER {
 namespace ros2 {
 
 namespace {
+
+builtin_interfaces_msg_dds__Time_ stamp(double seconds) {
+  const RosTime t = rosTime(seconds);
+  return {t.sec, t.nanosec};
+}
 
 // The generated C types hold non-const char*; dds_write only reads them.
 char* borrow(const std::string& s) { return const_cast<char*>(s.c_str()); }
@@ -29,18 +35,18 @@ uint32_t length(std::size_t n) {
 
 }  // namespace
 
-builtin_interfaces_msg_dds__Time_ rosTime(double seconds) {
-  builtin_interfaces_msg_dds__Time_ t{0, 0};
+RosTime rosTime(double seconds) {
+  RosTime t;
   if (!(seconds > 0)) return t;
   if (seconds >= static_cast<double>(std::numeric_limits<int32_t>::max())) {
-    t.sec_ = std::numeric_limits<int32_t>::max();
+    t.sec = std::numeric_limits<int32_t>::max();
     return t;
   }
   // Whole nanoseconds first: a time written with up to 9 decimals survives
   // the round trip through (sec, nanosec) exactly (see secondsOf()).
   const long long ns = std::llround(seconds * 1e9);
-  t.sec_ = static_cast<int32_t>(ns / 1000000000LL);
-  t.nanosec_ = static_cast<uint32_t>(ns % 1000000000LL);
+  t.sec = static_cast<int32_t>(ns / 1000000000LL);
+  t.nanosec = static_cast<uint32_t>(ns % 1000000000LL);
   return t;
 }
 
@@ -49,7 +55,7 @@ EventWriter::EventWriter(Participant& participant, const std::string& rosTopic, 
 
 void EventWriter::publish(const EventRecord& event) {
   hammer_msgs_msg_dds__Event_ m;
-  m.header_.stamp_ = rosTime(event.time);
+  m.header_.stamp_ = stamp(event.time);
   m.header_.frame_id_ = borrow(event.frameId);
   m.body_id_ = borrow(event.body);
   m.kind_ = borrow(event.kind);
@@ -66,7 +72,7 @@ void ConfidencesWriter::publish(const std::string& body, double time, const std:
   if (names.size() != values.size()) throw UsageError("Confidences: as many values as pair names are needed");
   std::vector<char*> borrowed = borrowAll(names);
   hammer_msgs_msg_dds__Confidences_ m;
-  m.header_.stamp_ = rosTime(time);
+  m.header_.stamp_ = stamp(time);
   m.header_.frame_id_ = borrow(frameId);
   m.body_id_ = borrow(body);
   m.pair_names_ = {length(borrowed.size()), length(borrowed.size()), borrowed.data(), false};
@@ -93,12 +99,12 @@ void TrajectoryWriter::publish(double time, const std::vector<std::string>& join
     o.velocities_ = {0, 0, nullptr, false};
     o.accelerations_ = {0, 0, nullptr, false};
     o.effort_ = {0, 0, nullptr, false};
-    const builtin_interfaces_msg_dds__Time_ t = rosTime(p.timeFromStart);
-    o.time_from_start_.sec_ = t.sec_;
-    o.time_from_start_.nanosec_ = t.nanosec_;
+    const RosTime t = rosTime(p.timeFromStart);
+    o.time_from_start_.sec_ = t.sec;
+    o.time_from_start_.nanosec_ = t.nanosec;
   }
   trajectory_msgs_msg_dds__JointTrajectory_ m;
-  m.header_.stamp_ = rosTime(time);
+  m.header_.stamp_ = stamp(time);
   m.header_.frame_id_ = borrow(frameId);
   m.joint_names_ = {length(names.size()), length(names.size()), names.data(), false};
   m.points_ = {length(out.size()), length(out.size()), out.data(), false};

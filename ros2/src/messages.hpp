@@ -15,14 +15,23 @@
 #include <string>
 #include <vector>
 
-#include "builtin_interfaces/msg/dds_/Time_.h"
 #include "dds.hpp"
 
 namespace HAMMER {
 namespace ros2 {
 
-/** Seconds → ROS time (sec, nanosec); times before 1970 or past 2038 are clamped. */
-builtin_interfaces_msg_dds__Time_ rosTime(double seconds);
+/** builtin_interfaces/Time. */
+struct RosTime {
+  std::int32_t sec = 0;
+  std::uint32_t nanosec = 0;
+};
+
+/**
+ * Seconds → ROS time, through whole nanoseconds (so that secondsOf() gives
+ * back a time written with up to 9 decimals exactly); times before 1970 or
+ * past 2038 are clamped.
+ */
+RosTime rosTime(double seconds);
 
 /** One hammer_msgs/Event. */
 struct EventRecord {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -42,7 +43,6 @@ Participant::Participant(std::uint32_t domain) {
   dds::StatusMask mask = dds::StatusMask::none();
   participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(domain, qos, this, mask);
   if (participant_ == nullptr) throw std::runtime_error("Fast DDS: cannot create a participant");
-  participant_->set_listener(this);
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) throw std::runtime_error("Fast DDS: no publisher/subscriber");
@@ -107,6 +107,22 @@ bool waitUntil(std::mutex& mutex, std::condition_variable& cv, std::chrono::mill
                const std::function<bool()>& predicate) {
   std::unique_lock<std::mutex> lock(mutex);
   return cv.wait_for(lock, timeout, predicate);
+}
+
+bool retryUntil(std::chrono::milliseconds timeout, const std::function<void()>& action,
+                const std::function<bool()>& done) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    action();
+    // Polling with a short pause: the condition lives in another stack's
+    // callbacks, and each round sends a new sample.
+    const auto pause = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+    while (std::chrono::steady_clock::now() < pause) {
+      if (done()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+  return done();
 }
 
 int azureKinectIndex(skeleton::Joint joint) {

@@ -98,6 +98,14 @@ eprosima::fastdds::dds::DataReaderQos readerQos(const PeerQos& qos);
 bool waitUntil(std::mutex& mutex, std::condition_variable& cv, std::chrono::milliseconds timeout,
                const std::function<bool()>& predicate);
 
+/**
+ * Does @p action, then waits a little for @p done, again and again until
+ * @p done holds or @p timeout passes: for volatile topics, whose first
+ * samples are lost until both sides have matched. True if @p done holds.
+ */
+bool retryUntil(std::chrono::milliseconds timeout, const std::function<void()>& action,
+                const std::function<bool()>& done);
+
 /** A typed writer. */
 template <typename T, typename PubSubType>
 class Writer : private eprosima::fastdds::dds::DataWriterListener {
