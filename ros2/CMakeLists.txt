@@ -9,8 +9,8 @@
 #
 # The core library never sees any of this: only hammer_ros2 links Cyclone DDS.
 
-if(NOT TARGET hammer_macarena)
-  message(FATAL_ERROR "HAMMER_WITH_ROS2 needs HAMMER_BUILD_EXAMPLES (the Macarena recogniser)")
+if(NOT TARGET hammer_live_macarena)
+  message(FATAL_ERROR "HAMMER_WITH_ROS2 needs HAMMER_BUILD_EXAMPLES and HAMMER_BUILD_TOOLS (the live Macarena recogniser)")
 endif()
 enable_language(C)
 find_package(CycloneDDS 0.10 REQUIRED)
@@ -82,11 +82,12 @@ add_library(hammer_ros2 STATIC
   src/dds.cpp
   src/discovery_info.cpp
   src/markers.cpp
-  src/messages.cpp)
+  src/messages.cpp
+  src/recognition.cpp)
 add_library(hammer::ros2 ALIAS hammer_ros2)
 target_include_directories(hammer_ros2 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hammer_ros2
-  PUBLIC hammer_macarena hammer_skeleton hammer CycloneDDS::ddsc
+  PUBLIC hammer_live_macarena hammer_live hammer_macarena_nao hammer_skeleton hammer CycloneDDS::ddsc
   PRIVATE hammer_ros2_types hammer_build_flags)
 
 
@@ -150,6 +151,8 @@ if(HAMMER_BUILD_TESTS OR HAMMER_BUILD_BENCHMARKS)
 endif()
 
 if(HAMMER_BUILD_TESTS)
+  # Imported targets are local to the directory that found them.
+  find_package(GTest REQUIRED)
   hammer_add_test(test_ros2_idl SOURCES tests/test_ros2_idl.cpp LIBS hammer LABELS ros2)
   target_compile_definitions(test_ros2_idl PRIVATE
     HAMMER_ROS2_IDL_DIR="${hammer_ros2_idl_dir}"

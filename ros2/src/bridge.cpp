@@ -41,8 +41,7 @@ void takeAll(dds_entity_t reader, Use&& use) {
 
 // -------------------------------------------------------------- DdsEventSink
 
-DdsEventSink::DdsEventSink(EventWriter& events, ConfidencesWriter* confidences, BodyIds& ids)
-    : events_(events), confidences_(confidences), ids_(ids) {}
+DdsEventSink::DdsEventSink(EventWriter& events, BodyIds& ids) : events_(events), ids_(ids) {}
 
 void DdsEventSink::event(const live::Event& event) {
   EventRecord r;
@@ -52,16 +51,6 @@ void DdsEventSink::event(const live::Event& event) {
   r.label = event.label;
   r.confidence = event.confidence;
   events_.publish(r);
-  // A recogniser lists per-pair confidences among a decision's numbers.
-  if (confidences_ != nullptr && event.kind == live::EventKind::Decision && !event.numbers.empty()) {
-    std::vector<std::string> names;
-    std::vector<double> values;
-    for (const auto& n : event.numbers) {
-      names.push_back(n.first);
-      values.push_back(n.second);
-    }
-    confidences_->publish(r.body, event.time, names, values, r.frameId);
-  }
 }
 
 void DdsEventSink::bodyEntered(std::int64_t body, double time) {
@@ -105,7 +94,7 @@ Bridge::Bridge(const BridgeOptions& options)
       trajectory_(options.trajectoryTopic.empty()
                       ? nullptr
                       : new TrajectoryWriter(participant_, options.trajectoryTopic, options.outputQos)),
-      sink_(*events_, confidences_.get(), ids_) {
+      sink_(*events_, ids_) {
   if (options.input == InputKind::Markers) {
     inputTopic_ = ddsTopicName(options.markersTopic);
     inputReader_ = participant_.createReader(markerArrayType(), inputTopic_, options.inputQos);
@@ -144,12 +133,23 @@ Bridge::Bridge(const BridgeOptions& options)
 
 Bridge::~Bridge() { stop(); }
 
+bool Bridge::flush(std::chrono::milliseconds timeout) {
+  bool all = true;
+  for (const dds_entity_t w : {events_->handle(), confidences_ ? confidences_->handle() : 0,
+                               trajectory_ ? trajectory_->handle() : 0}) {
+    if (w != 0 && dds_wait_for_acks(w, DDS_MSECS(timeout.count())) != DDS_RETCODE_OK) all = false;
+  }
+  return all;
+}
+
 void Bridge::start() {
   if (thread_.joinable()) return;
   thread_ = std::thread([this] { readLoop(); });
 }
 
 void Bridge::stop() {
+  // A signal handler's thread and the main thread may both stop the bridge.
+  std::lock_guard<std::mutex> lock(stopMutex_);
   if (thread_.joinable()) {
     // The reading thread finishes the source itself when it sees the condition.
     dds_set_guardcondition(stopCondition_, true);

@@ -6,6 +6,8 @@
  *      /body_tracking_data (MarkerArray) ─┐                  ┌─> /hammer/events (Event)
  *      or /hammer/skeleton (Skeleton) ────┼─> Bridge::source()  Bridge::sink() ─┼─> /hammer/confidences
  *      /humans/bodies/tracked (IdsList) ──┘   (live::PushSource)  (live::EventSink)  └─> ros_discovery_info
+ *                                                                                      (+ the Nao trajectory,
+ *                                                                                       recognition.hpp)
  *                                                  │                    ^
  *                                                  v                    │
  *                                           live::BodyRouter ── banks ──┘
@@ -22,12 +24,13 @@
  * the list gets no more frames and the router retires it after its absence
  * time; a body that reappears gets a new bank.
  *
- * Thread safety: start() and stop() from one thread; source() is read by
+ * Thread safety: start() from one thread, stop() from any; source() is read by
  * one consumer (the router); sink() is called by the router's thread;
  * trajectoryWriter() may publish from any thread.
  */
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -74,11 +77,14 @@ struct BridgeOptions {
   live::SourceOptions queue;
 };
 
-/** Publishes what the router tells: events, confidences and lifecycle (see the file comment). */
+/**
+ * Publishes what the router tells on /hammer/events: decisions and
+ * detections, bodies entering and retired, and input that was rejected.
+ */
 class DdsEventSink : public live::EventSink {
  public:
-  /** Writers and ids must outlive the sink; @p confidences may be null. */
-  DdsEventSink(EventWriter& events, ConfidencesWriter* confidences, BodyIds& ids);
+  /** @p events and @p ids must outlive the sink. */
+  DdsEventSink(EventWriter& events, BodyIds& ids);
   void event(const live::Event& event) override;
   void bodyEntered(std::int64_t body, double time) override;
   void bodyRetired(std::int64_t body, double lastSeen, double now, live::RetireReason reason) override;
@@ -86,7 +92,6 @@ class DdsEventSink : public live::EventSink {
 
  private:
   EventWriter& events_;
-  ConfidencesWriter* confidences_;
   BodyIds& ids_;
 };
 
@@ -109,8 +114,17 @@ class Bridge {
   /** Stops that thread and finishes source() (its queued frames are still handed out). Idempotent. */
   void stop();
 
+  /**
+   * Waits until every matched reader has acknowledged everything written
+   * (so that the last events of a run are not lost when the process exits).
+   * @return false if some reader had not after @p timeout
+   */
+  bool flush(std::chrono::milliseconds timeout);
+
   live::SkeletonSource& source() { return source_; }
   live::EventSink& sink() { return sink_; }
+  /** The confidences writer; null if BridgeOptions::confidencesTopic is empty. */
+  ConfidencesWriter* confidencesWriter() { return confidences_.get(); }
   /** The trajectory writer; null if BridgeOptions::trajectoryTopic is empty. */
   TrajectoryWriter* trajectoryWriter() { return trajectory_.get(); }
   BodyIds& bodyIds() { return ids_; }
@@ -141,6 +155,7 @@ class Bridge {
   dds_entity_t bodiesReader_ = 0;
   Entity waitset_;
   dds_entity_t stopCondition_ = 0;
+  std::mutex stopMutex_;
   std::thread thread_;
   std::atomic<std::uint64_t> messages_{0};
   // Read and written by the DDS thread only.

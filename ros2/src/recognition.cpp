@@ -1,0 +1,72 @@
+#include "recognition.hpp"
+
+#include "macarena/macarena.hpp"
+#include "macarena/nao/nao_kinematics.hpp"
+
+namespace HAMMER {
+namespace ros2 {
+
+ConfidenceBank::ConfidenceBank(std::int64_t body, std::unique_ptr<live::MacarenaBank> bank,
+                               ConfidencesWriter& writer, BodyIds& ids)
+    : bank_(std::move(bank)), writer_(writer), body_(ids.toRos(body)) {}
+
+void ConfidenceBank::frame(const live::Frame& frame, live::EventSink& sink) {
+  bank_->frame(frame, sink);
+  const ConfidenceMap confidences = bank_->recogniser().core().confidences();
+  names_.clear();
+  values_.clear();
+  for (const auto& c : confidences) {
+    names_.push_back(c.first);
+    values_.push_back(c.second);
+  }
+  writer_.publish(body_, frame.skeleton.time, names_, values_, "");
+}
+
+void ConfidenceBank::retire(live::EventSink& sink) { bank_->retire(sink); }
+
+live::BankFactory rosBanks(macarena::RobotPairs& robot, const macarena::RecogniserOptions& options,
+                           ConfidencesWriter* confidences, BodyIds& ids) {
+  return [&robot, options, confidences, &ids](std::int64_t body) -> std::unique_ptr<live::BodyBank> {
+    std::unique_ptr<live::MacarenaBank> bank(new live::MacarenaBank(body, robot, options));
+    if (confidences == nullptr) return std::unique_ptr<live::BodyBank>(std::move(bank));
+    return std::unique_ptr<live::BodyBank>(new ConfidenceBank(body, std::move(bank), *confidences, ids));
+  };
+}
+
+ImitationSink::ImitationSink(TrajectoryWriter& writer, double duration)
+    : writer_(writer), duration_(duration), point_(1) {}
+
+const std::vector<std::string>& ImitationSink::jointNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const macarena::Arm arm : {macarena::Arm::Left, macarena::Arm::Right}) {
+      for (const std::string& n : macarena::nao::jointNames(arm)) out.push_back(n);
+    }
+    return out;
+  }();
+  return names;
+}
+
+void ImitationSink::event(const live::Event& event) {
+  if (event.kind != live::EventKind::Decision) return;
+  macarena::Pose left = macarena::Pose::Resting;
+  macarena::Pose right = macarena::Pose::Resting;
+  bool haveLeft = false;
+  bool haveRight = false;
+  for (const auto& t : event.text) {
+    if (t.first == "left") haveLeft = macarena::tryParsePose(t.second, left);
+    if (t.first == "right") haveRight = macarena::tryParsePose(t.second, right);
+  }
+  if (!haveLeft || !haveRight) return;  // not a Macarena decision
+  std::vector<double>& q = point_[0].positions;
+  q.clear();
+  for (const auto& arm : {std::make_pair(macarena::Arm::Left, left), std::make_pair(macarena::Arm::Right, right)}) {
+    const macarena::nao::ArmJoints j = macarena::nao::poseJoints(arm.first, arm.second);
+    q.insert(q.end(), {j.shoulderPitch, j.shoulderRoll, j.elbowYaw, j.elbowRoll});
+  }
+  point_[0].timeFromStart = duration_;
+  writer_.publish(event.time, jointNames(), point_, "torso");
+}
+
+}  // namespace ros2
+}  // namespace HAMMER
