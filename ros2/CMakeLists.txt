@@ -146,7 +146,7 @@ if(HAMMER_BUILD_TESTS OR HAMMER_BUILD_BENCHMARKS)
   add_library(hammer_ros2_peer STATIC tests/fastdds_peer.cpp tests/bridge_process.cpp)
   target_include_directories(hammer_ros2_peer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   target_link_libraries(hammer_ros2_peer
-    PUBLIC hammer_ros2_fastdds_types hammer_macarena hammer_skeleton hammer
+    PUBLIC hammer_ros2_fastdds_types hammer_live_macarena hammer_skeleton hammer
     PRIVATE hammer_build_flags)
 endif()
 

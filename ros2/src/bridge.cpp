@@ -72,6 +72,13 @@ void DdsEventSink::bodyRetired(std::int64_t body, double lastSeen, double now, l
   events_.publish(r);
 }
 
+void DdsEventSink::notice(const std::string& message) {
+  EventRecord r;
+  r.kind = "notice";
+  r.label = message;
+  events_.publish(r);
+}
+
 void DdsEventSink::malformed(const ParseError& error) {
   EventRecord r;
   r.kind = "rejected";

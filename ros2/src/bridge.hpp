@@ -67,8 +67,13 @@ struct BridgeOptions {
   std::string confidencesTopic = "/hammer/confidences";
   /** Empty: no trajectory writer. */
   std::string trajectoryTopic = "/hammer/joint_trajectory";
-  /** QoS of the skeleton input (the Azure Kinect driver publishes reliable). */
-  QosProfile inputQos = QosProfile::rosDefault(10);
+  /**
+   * QoS of the skeleton input: reliable like the Azure Kinect driver's
+   * publisher. The depth is the reader's own history (it plays no part in
+   * matching): 100 messages let the bridge ride out a stall of its thread
+   * without losing frames.
+   */
+  QosProfile inputQos = QosProfile::rosDefault(100);
   /** QoS of every output and of the body list. */
   QosProfile outputQos = QosProfile::rosDefault(10);
   std::string nodeName = "hammer_ros2";
@@ -79,7 +84,8 @@ struct BridgeOptions {
 
 /**
  * Publishes what the router tells on /hammer/events: decisions and
- * detections, bodies entering and retired, and input that was rejected.
+ * detections, bodies entering and retired, input that was rejected, and
+ * notices (a frame a bank could not use, the body cap reached).
  */
 class DdsEventSink : public live::EventSink {
  public:
@@ -88,6 +94,7 @@ class DdsEventSink : public live::EventSink {
   void event(const live::Event& event) override;
   void bodyEntered(std::int64_t body, double time) override;
   void bodyRetired(std::int64_t body, double lastSeen, double now, live::RetireReason reason) override;
+  void notice(const std::string& message) override;
   void malformed(const ParseError& error) override;
 
  private:

@@ -52,12 +52,13 @@ const char* const kUsage =
     "                           only the bodies it lists are recognised\n"
     "Outputs (publications):\n"
     "  /hammer/events           hammer_msgs/msg/Event                decision, detection, entered,\n"
-    "                           retired and rejected (input that could not be used)\n"
+    "                           retired, rejected (input that could not be used) and notice\n"
     "  /hammer/confidences      hammer_msgs/msg/Confidences          every pair's confidence, per frame\n"
     "  /hammer/joint_trajectory trajectory_msgs/msg/JointTrajectory  the Nao imitating each decision\n"
     "  ros_discovery_info       rmw_dds_common/msg/ParticipantEntitiesInfo (so ros2 node list shows it)\n"
-    "QoS: inputs and outputs reliable, volatile, keep last 10 (ROS 2's default profile; a best-effort\n"
-    "publisher needs --input-qos best-effort); ros_discovery_info reliable, transient local, keep last 1.\n"
+    "QoS: reliable, volatile, keep last 10 (ROS 2's default profile), the skeleton input keep last 100\n"
+    "(a best-effort publisher needs --input-qos best-effort); ros_discovery_info reliable, transient\n"
+    "local, keep last 1.\n"
     "\n"
     "Options:\n"
     "  --domain N               DDS domain = ROS_DOMAIN_ID of the robot (default: $ROS_DOMAIN_ID, else 0)\n"
@@ -69,7 +70,8 @@ const char* const kUsage =
     "  --confidences-topic T    default /hammer/confidences; 'none': not published\n"
     "  --trajectory-topic T     default /hammer/joint_trajectory; 'none': not published\n"
     "  --input-qos reliable|best-effort   reliability of the skeleton input (default reliable)\n"
-    "  --depth N                keep-last depth of every reader and writer (default 10)\n"
+    "  --depth N                keep-last depth of the outputs and the body list (default 10)\n"
+    "  --input-depth N          keep-last depth of the skeleton input (default 100)\n"
     "  --loopback               talk on 127.0.0.1 only, unicast discovery (tests, one machine);\n"
     "                           otherwise Cyclone DDS's configuration applies ($CYCLONEDDS_URI)\n"
     "  --interval SECONDS       frame time per decision (default 0.5)\n"
@@ -158,9 +160,9 @@ Arguments parse(int argc, char** argv) {
       }
       a.bridge.inputQos.reliable = v == "reliable";
     } else if (arg == "--depth") {
-      const auto depth = static_cast<std::uint32_t>(parseNumber(arg, value(), 1, 100000));
-      a.bridge.inputQos.depth = depth;
-      a.bridge.outputQos.depth = depth;
+      a.bridge.outputQos.depth = static_cast<std::uint32_t>(parseNumber(arg, value(), 1, 100000));
+    } else if (arg == "--input-depth") {
+      a.bridge.inputQos.depth = static_cast<std::uint32_t>(parseNumber(arg, value(), 1, 100000));
     } else if (arg == "--loopback") {
       a.bridge.domain.loopback = true;
     } else if (arg == "--interval") {

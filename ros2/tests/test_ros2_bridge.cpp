@@ -1,0 +1,332 @@
+// hammer-ros2 against a peer on Fast DDS, an independent DDS implementation,
+// on 127.0.0.1 only (the bridge with --loopback, the peer with UDP on the
+// loopback interface and unicast discovery), each test on a private domain.
+//
+// 1. The shipped recording, published as the Azure Kinect ROS driver
+//    publishes body tracking (MarkerArray, 30 Hz in its stamps, sent faster
+//    than real time), gives exactly the decisions and the 3 detections of
+//    the file run of the same live recogniser; the bridge is listed in
+//    ros_discovery_info with the writer the events came from.
+// 2. Malformed and out-of-range input (NaN positions, unknown joint ids,
+//    bad stamps, a body that vanishes mid-dance) is reported on
+//    /hammer/events and the bridge goes on.
+//
+// Every bridge process is stopped by its test (BridgeProcess).
+
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <hammer/live/router.hpp>
+#include <hammer/live/source.hpp>
+#include <hammer/skeleton/readers.hpp>
+
+#include "bridge_process.hpp"
+#include "fastdds_peer.hpp"
+#include "macarena/nao/nao_models.hpp"
+#include "macarena/runner.hpp"
+#include "macarena_bank.hpp"
+
+#include "Event_PubSubTypes.h"
+#include "MarkerArray_PubSubTypes.h"
+#include "ParticipantEntitiesInfo_PubSubTypes.h"
+
+namespace {
+
+using namespace std::chrono_literals;
+using namespace HAMMER;
+namespace peer = ros2::peer;
+using EventMsg = hammer_msgs::msg::dds_::Event_;
+using MarkerArray = visualization_msgs::msg::dds_::MarkerArray_;
+
+constexpr auto kTimeout = 20s;
+// Frames are sent every 2 ms: 15 times real time, with the stamps of 30 Hz.
+constexpr auto kPace = 2ms;
+
+/** Collects what a router emits. */
+class Collect : public live::EventSink {
+ public:
+  void event(const live::Event& e) override { events.push_back(e); }
+  std::vector<live::Event> events;
+};
+
+// The file run: the same recogniser, reading the recording from the file.
+std::vector<live::Event> fileRun(const std::string& path) {
+  live::RecordingSource source(path);
+  macarena::nao::NaoRobot robot;
+  Collect collect;
+  live::BodyRouter router(live::macarenaBanks(robot, macarena::RecogniserOptions()), collect);
+  live::run(source, router, collect);
+  return collect.events;
+}
+
+std::vector<skeleton::Skeleton> readFrames(const std::string& path) {
+  std::unique_ptr<skeleton::SkeletonReader> reader = skeleton::openRecording(path);
+  std::vector<skeleton::Skeleton> frames;
+  skeleton::Skeleton f;
+  while (reader->next(f)) frames.push_back(f);
+  return frames;
+}
+
+double seconds(const EventMsg& e) {
+  return static_cast<double>(static_cast<long long>(e.header_().stamp_().sec_()) * 1000000000LL +
+                             e.header_().stamp_().nanosec_()) /
+         1e9;
+}
+
+std::vector<EventMsg> ofKind(const std::vector<EventMsg>& all, const std::string& kind) {
+  std::vector<EventMsg> out;
+  for (const EventMsg& e : all) {
+    if (e.kind_() == kind) out.push_back(e);
+  }
+  return out;
+}
+
+bool retiredAtEnd(const std::vector<EventMsg>& all, const std::string& body) {
+  for (const EventMsg& e : all) {
+    if (e.kind_() == "retired" && e.body_id_() == body && e.label_() == "end") return true;
+  }
+  return false;
+}
+
+/** A bridge on a private domain and the peer's endpoints on it. */
+struct Session {
+  explicit Session(unsigned offset, const std::vector<std::string>& extra = {})
+      : domain(peer::privateDomain(offset)),
+        bridge(HAMMER_ROS2_BRIDGE, arguments(domain, extra),
+               ::testing::TempDir() + "hammer_ros2_" + std::to_string(domain) + ".log"),
+        participant(domain),
+        events(participant, "rt/hammer/events", {true, false, 0}),
+        info(participant, "ros_discovery_info", {true, true, 0}),
+        markers(participant, "rt/body_tracking_data", {true, false, 0}) {}
+
+  static std::vector<std::string> arguments(unsigned domain, const std::vector<std::string>& extra) {
+    std::vector<std::string> a = {"--loopback", "--domain", std::to_string(domain), "--quiet"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  }
+
+  /** A MarkerArray of one marker of no Azure Kinect joint: the bridge reports it. */
+  static MarkerArray probe(int jointIndex) {
+    MarkerArray array;
+    visualization_msgs::msg::dds_::Marker_ m;
+    m.id_(99 * 100 + jointIndex);
+    array.markers_().push_back(m);
+    return array;
+  }
+  std::size_t reported(int jointIndex) {
+    const std::string text = "joint index " + std::to_string(jointIndex) + " is not";
+    std::size_t n = 0;
+    for (const EventMsg& e : ofKind(events.snapshot(), "rejected")) n += e.label_().find(text) != std::string::npos;
+    return n;
+  }
+  /**
+   * Sends probes until the bridge reports one: from then on both sides
+   * have matched, and nothing sent is lost.
+   */
+  bool handshake() {
+    MarkerArray first = probe(kFirstProbe);
+    return peer::retryUntil(kTimeout, [&] { markers.write(first); }, [&] { return reported(kFirstProbe) > 0; });
+  }
+  /**
+   * Sends one more probe and waits for its report: the bridge handles its
+   * input in order, so every frame sent before has then been recognised and
+   * its events published.
+   */
+  bool drain() {
+    MarkerArray last = probe(kLastProbe);
+    markers.write(last);
+    return peer::retryUntil(kTimeout, [] {}, [&] { return reported(kLastProbe) == 1; });
+  }
+  static constexpr int kFirstProbe = 99;
+  static constexpr int kLastProbe = 98;
+
+  /** Publishes frames (one MarkerArray per entry, every body of the entry), paced. */
+  void publish(const std::vector<std::vector<skeleton::Skeleton>>& messages,
+               const std::function<void(std::size_t, MarkerArray&)>& alter = nullptr) {
+    auto next = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < messages.size(); ++i) {
+      if (messages[i].empty()) continue;
+      MarkerArray array = peer::markersOf(messages[i], messages[i][0].time);
+      if (alter) alter(i, array);
+      next += kPace;
+      std::this_thread::sleep_until(next);
+      markers.write(array);
+    }
+  }
+
+  /** Stops the bridge; its exit status. */
+  int stop() { return bridge.stop(); }
+
+  unsigned domain;
+  peer::BridgeProcess bridge;
+  peer::Participant participant;
+  peer::Reader<EventMsg, hammer_msgs::msg::dds_::Event_PubSubType> events;
+  peer::Reader<rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_,
+               rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_PubSubType>
+      info;
+  peer::Writer<MarkerArray, visualization_msgs::msg::dds_::MarkerArray_PubSubType> markers;
+};
+
+TEST(Ros2Bridge, RecordingAsAzureKinectMarkersGivesTheFileRunsEvents) {
+  const std::string recording = macarena::defaultRecordingPath();
+  const std::vector<live::Event> expected = fileRun(recording);
+  std::size_t expectedDetections = 0;
+  for (const live::Event& e : expected) expectedDetections += e.kind == live::EventKind::Detection ? 1 : 0;
+  ASSERT_EQ(expectedDetections, 3u);
+
+  Session s(0);
+  ASSERT_TRUE(s.markers.waitForMatch(kTimeout)) << s.bridge.log();
+  ASSERT_TRUE(s.handshake()) << s.bridge.log();
+
+  std::vector<std::vector<skeleton::Skeleton>> messages;
+  for (const skeleton::Skeleton& f : readFrames(recording)) messages.push_back({f});
+  s.publish(messages);
+  // Every frame recognised before the bridge is stopped: the end of the run
+  // then retires the body (and decides its last interval), as the file's end does.
+  ASSERT_TRUE(s.drain()) << s.bridge.log();
+  const int status = s.stop();
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << s.bridge.log();
+  ASSERT_TRUE(s.events.waitFor(kTimeout, [](const auto& got) { return retiredAtEnd(got, "0"); })) << s.bridge.log();
+
+  std::vector<EventMsg> got;
+  for (const EventMsg& e : s.events.snapshot()) {
+    if (e.kind_() == "decision" || e.kind_() == "detection") got.push_back(e);
+  }
+  ASSERT_EQ(got.size(), expected.size()) << s.bridge.log();
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    SCOPED_TRACE("event " + std::to_string(i));
+    EXPECT_EQ(got[i].kind_(), live::toString(expected[i].kind));
+    EXPECT_EQ(got[i].body_id_(), "0");
+    EXPECT_EQ(got[i].label_(), expected[i].label);
+    EXPECT_NEAR(seconds(got[i]), expected[i].time, 1e-9);
+    EXPECT_NEAR(got[i].confidence_(), expected[i].confidence, 1e-12);
+  }
+  EXPECT_EQ(ofKind(got, "detection").size(), 3u);
+
+  // ros_discovery_info: a participant Fast DDS discovered, one node
+  // /hammer_ros2 whose writers include the one the events came from.
+  const auto infos = s.info.snapshot();
+  ASSERT_FALSE(infos.empty());
+  const auto remote = s.participant.remoteParticipants();
+  const auto writers = s.events.matchedWriters();
+  bool listed = false;
+  for (const auto& i : infos) {
+    const std::vector<std::uint8_t> gid(i.gid_().data_().begin(), i.gid_().data_().begin() + 16);
+    if (remote.count(gid) == 0 || i.node_entities_info_seq_().size() != 1) continue;
+    const auto& node = i.node_entities_info_seq_()[0];
+    if (std::string(node.node_name_().c_str()) != "hammer_ros2" || std::string(node.node_namespace_().c_str()) != "/") {
+      continue;
+    }
+    for (const auto& w : node.writer_gid_seq_()) {
+      listed = listed || writers.count(std::vector<std::uint8_t>(w.data_().begin(), w.data_().begin() + 16)) == 1;
+    }
+  }
+  EXPECT_TRUE(listed);
+}
+
+TEST(Ros2Bridge, MalformedInputIsReportedAndTheBridgeGoesOn) {
+  const std::string recording = macarena::defaultRecordingPath();
+  const std::vector<live::Event> expected = fileRun(recording);
+
+  Session s(1, {"--absence", "1"});
+  ASSERT_TRUE(s.markers.waitForMatch(kTimeout)) << s.bridge.log();
+  ASSERT_TRUE(s.handshake()) << s.bridge.log();
+
+  // Body 1 dances the whole recording; body 2 dances with it and vanishes
+  // after 20 s, mid-dance.
+  std::vector<std::vector<skeleton::Skeleton>> messages;
+  for (skeleton::Skeleton f : readFrames(recording)) {
+    std::vector<skeleton::Skeleton> bodies;
+    f.body = 1;
+    bodies.push_back(f);
+    if (f.time < 20.0) {
+      f.body = 2;
+      bodies.push_back(f);
+    }
+    messages.push_back(bodies);
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::size_t injected = 0;
+  s.publish(messages, [&](std::size_t i, MarkerArray& array) {
+    visualization_msgs::msg::dds_::Marker_ bad = array.markers_()[0];
+    if (i % 97 == 5) {  // an unknown joint id of body 1
+      bad.id_(1 * 100 + 45);
+      array.markers_().push_back(bad);
+      ++injected;
+    } else if (i % 97 == 40) {  // a NaN head of body 1 (the recogniser does not need the head)
+      for (auto& m : array.markers_()) {
+        if (m.id_() == 1 * 100 + 26) m.pose_().position_().x_(nan);
+      }
+      ++injected;
+    } else if (i % 97 == 70) {  // a stamp that is not a time: body 3 skipped
+      bad.id_(3 * 100 + 26);
+      bad.header_().stamp_().nanosec_(1500000000u);
+      array.markers_().push_back(bad);
+      ++injected;
+    } else if (i % 97 == 90) {  // a position 1 km away
+      bad.id_(3 * 100 + 5);
+      bad.pose_().position_().z_(1000.0);
+      array.markers_().push_back(bad);
+      ++injected;
+    }
+  });
+  ASSERT_TRUE(s.drain()) << s.bridge.log();
+  const int status = s.stop();
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << s.bridge.log();
+  ASSERT_TRUE(s.events.waitFor(kTimeout, [](const auto& got) { return retiredAtEnd(got, "1"); })) << s.bridge.log();
+
+  const std::vector<EventMsg> all = s.events.snapshot();
+  // Every problem was reported, each once, with what was wrong.
+  std::vector<EventMsg> rejected;
+  for (const EventMsg& e : ofKind(all, "rejected")) {
+    if (e.label_().find("marker 0 (id 99") == std::string::npos) rejected.push_back(e);  // not a probe
+  }
+  ASSERT_EQ(rejected.size(), injected) << s.bridge.log();
+  std::size_t unknown = 0, notFinite = 0, stamp = 0, range = 0;
+  for (const EventMsg& e : rejected) {
+    unknown += e.label_().find("joint index 45 is not an Azure Kinect joint") != std::string::npos;
+    notFinite += e.label_().find("HEAD: position (nan") != std::string::npos;
+    stamp += e.label_().find("nanosec 1500000000 is not below 10^9") != std::string::npos;
+    range += e.label_().find("out of range") != std::string::npos;
+    EXPECT_NE(e.label_().find("rt/body_tracking_data"), std::string::npos) << e.label_();
+  }
+  EXPECT_EQ(unknown + notFinite + stamp + range, injected);
+  EXPECT_GT(unknown, 0u);
+  EXPECT_GT(notFinite, 0u);
+  EXPECT_GT(stamp, 0u);
+  EXPECT_GT(range, 0u);
+
+  // Body 2 was retired as absent once it vanished; body 1 went on and its
+  // events are the file run's (a NaN head leaves the arm angles intact).
+  bool body2Absent = false;
+  for (const EventMsg& e : ofKind(all, "retired")) {
+    body2Absent = body2Absent || (e.body_id_() == "2" && e.label_() == "absent");
+  }
+  EXPECT_TRUE(body2Absent);
+  std::vector<EventMsg> body1;
+  for (const EventMsg& e : all) {
+    if (e.body_id_() == "1" && (e.kind_() == "decision" || e.kind_() == "detection")) body1.push_back(e);
+  }
+  ASSERT_EQ(body1.size(), expected.size());
+  for (std::size_t i = 0; i < body1.size(); ++i) {
+    EXPECT_EQ(body1[i].label_(), expected[i].label) << "event " << i;
+    EXPECT_NEAR(seconds(body1[i]), expected[i].time, 1e-9) << "event " << i;
+  }
+  EXPECT_EQ(ofKind(body1, "detection").size(), 3u);
+  // Body 2 was recognised until it vanished: some decisions, no retirement at the end.
+  std::size_t body2Decisions = 0;
+  for (const EventMsg& e : ofKind(all, "decision")) body2Decisions += e.body_id_() == "2";
+  EXPECT_GT(body2Decisions, 30u);
+  EXPECT_FALSE(retiredAtEnd(all, "2"));
+}
+
+}  // namespace

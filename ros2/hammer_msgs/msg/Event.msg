@@ -7,6 +7,7 @@ string KIND_DETECTION="detection"
 string KIND_REJECTED="rejected"
 string KIND_ENTERED="entered"
 string KIND_RETIRED="retired"
+string KIND_NOTICE="notice"
 
 std_msgs/Header header
 # The body as the input names it: the Azure Kinect body id in decimal, the
@@ -15,10 +16,12 @@ std_msgs/Header header
 string body_id
 # One of the KIND_* values: a per-interval decision, a recognised whole
 # action, input that could not be used, a body whose models were created or
-# retired.
+# retired, something the operator should know (a frame a body's models
+# could not use, the body cap reached).
 string kind
 # decision: the pose pair or gesture state; detection: the action's name;
-# rejected: what was wrong; entered/retired: why.
+# rejected, notice: what happened; entered: "first frame"; retired: why
+# ("absent", "capacity", "end").
 string label
-# How clearly the winner won, in [0, 1]; 0 for the lifecycle and rejected kinds.
+# How clearly the winner won, in [0, 1]; 0 for the other kinds.
 float64 confidence
