@@ -169,3 +169,10 @@ if(HAMMER_BUILD_TESTS)
   set_tests_properties(hammer_ros2_help PROPERTIES LABELS ros2
     PASS_REGULAR_EXPRESSION "hammer_msgs/Event")
 endif()
+
+if(HAMMER_BUILD_BENCHMARKS)
+  # Latency from a MarkerArray to its events, against hammer-live's path (scripts/bench.sh).
+  find_package(benchmark REQUIRED)
+  add_executable(bench_ros2 benchmarks/bench_ros2.cpp)
+  target_link_libraries(bench_ros2 PRIVATE hammer_ros2 hammer_ros2_peer benchmark::benchmark hammer_build_flags)
+endif()
