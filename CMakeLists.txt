@@ -100,9 +100,14 @@ if(HAMMER_BUILD_FUZZERS)
 endif()
 
 # ------------------------------------------------------------ ROS 2 bridge
-# hammer_ros2 and hammer-ros2 on Cyclone DDS (ros2/CMakeLists.txt, docs/ros2.md).
+# hammer_ros2 and hammer-ros2 on Cyclone DDS (ros2/CMakeLists.txt, docs/ros2.md);
+# on by default when Cyclone DDS is found and the live recogniser is built.
 find_package(CycloneDDS 0.10 QUIET)
-option(HAMMER_WITH_ROS2 "Build the ROS 2 bridge (needs Cyclone DDS; its tests need Fast DDS)" ${CycloneDDS_FOUND})
+set(hammer_ros2_default OFF)
+if(CycloneDDS_FOUND AND HAMMER_BUILD_EXAMPLES AND HAMMER_BUILD_TOOLS)
+  set(hammer_ros2_default ON)
+endif()
+option(HAMMER_WITH_ROS2 "Build the ROS 2 bridge (needs Cyclone DDS; its tests need Fast DDS)" ${hammer_ros2_default})
 if(HAMMER_WITH_ROS2)
   add_subdirectory(ros2)
 endif()

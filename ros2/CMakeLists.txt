@@ -137,8 +137,9 @@ if(HAMMER_BUILD_TESTS OR HAMMER_BUILD_BENCHMARKS)
   add_library(hammer_ros2_fastdds_types STATIC ${peer_sources})
   target_include_directories(hammer_ros2_fastdds_types PUBLIC ${peer_flat} ${peer_tree})
   target_link_libraries(hammer_ros2_fastdds_types PUBLIC fastrtps fastcdr)
-  # Generated code: compiled as generated, without HAMMER's warning flags.
-  target_compile_options(hammer_ros2_fastdds_types PRIVATE -w)
+  # Generated code: compiled as generated, without HAMMER's warning flags,
+  # and at -O1, which halves its build time; the peer needs no speed.
+  target_compile_options(hammer_ros2_fastdds_types PRIVATE -w -O1)
   set_target_properties(hammer_ros2_fastdds_types PROPERTIES CXX_STANDARD 17)
 
   # The peer: a Fast DDS participant on 127.0.0.1, typed writers and readers,
@@ -160,14 +161,14 @@ if(HAMMER_BUILD_TESTS)
   hammer_add_test(test_ros2_markers SOURCES tests/test_ros2_markers.cpp LIBS hammer_ros2 hammer_ros2_types LABELS ros2)
   # Both DDS implementations in one process, on 127.0.0.1.
   hammer_add_test(test_ros2_wire SOURCES tests/test_ros2_wire.cpp LIBS hammer_ros2 hammer_ros2_peer LABELS ros2)
-  set_tests_properties(test_ros2_wire PROPERTIES TIMEOUT 60)
+  set_tests_properties(test_ros2_wire PROPERTIES TIMEOUT 60 ENVIRONMENT HAMMER_ROS2_DOMAIN=110)
   hammer_add_test(test_ros2_bridge SOURCES tests/test_ros2_bridge.cpp LIBS hammer_ros2_peer LABELS ros2)
   target_compile_definitions(test_ros2_bridge PRIVATE HAMMER_ROS2_BRIDGE="$<TARGET_FILE:hammer-ros2>")
   add_dependencies(test_ros2_bridge hammer-ros2)
-  set_tests_properties(test_ros2_bridge PROPERTIES TIMEOUT 120)
+  set_tests_properties(test_ros2_bridge PROPERTIES TIMEOUT 120 ENVIRONMENT HAMMER_ROS2_DOMAIN=150)
   add_test(NAME hammer_ros2_help COMMAND hammer-ros2 --help)
   set_tests_properties(hammer_ros2_help PROPERTIES LABELS ros2
-    PASS_REGULAR_EXPRESSION "hammer_msgs/Event")
+    PASS_REGULAR_EXPRESSION "hammer_msgs/msg/Event.*QoS: reliable")
 endif()
 
 if(HAMMER_BUILD_BENCHMARKS)

@@ -30,3 +30,6 @@ fi
 "$build/bench_core" "${args[@]}"
 "$build/bench_latency" "${latency[@]}" "${args[@]}"
 "$build/bench_readers" "${args[@]}"
+# The ROS 2 bridge (docs/ros2.md), when it was built: a fixed number of timed
+# intervals, the same in both modes.
+if [ -x "$build/bench_ros2" ]; then "$build/bench_ros2"; fi

@@ -32,7 +32,7 @@ cmake -S "$root" -B "$build" $(generator_for "$build") -DCMAKE_BUILD_TYPE=RelWit
   -DCMAKE_CXX_COMPILER="$HAMMER_CLANGXX" \
   -DHAMMER_BUILD_FUZZERS=ON -DHAMMER_SANITIZE="address;undefined" \
   -DHAMMER_BUILD_TESTS=OFF -DHAMMER_BUILD_EXAMPLES=OFF \
-  -DHAMMER_BUILD_BENCHMARKS=OFF -DHAMMER_BUILD_TOOLS=OFF >"$build.configure.log" 2>&1 ||
+  -DHAMMER_BUILD_BENCHMARKS=OFF -DHAMMER_BUILD_TOOLS=OFF -DHAMMER_WITH_ROS2=OFF >"$build.configure.log" 2>&1 ||
   { cat "$build.configure.log"; exit 1; }
 build_targets=()
 for t in $targets; do build_targets+=("fuzz_$t"); done

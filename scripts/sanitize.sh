@@ -30,12 +30,15 @@ generator_for() {  # build-dir
 configure() {  # build-dir sanitizers extra-args...
   local dir="$1" sanitizers="$2"
   shift 2
+  # Without the ROS 2 bridge: the DDS libraries are not instrumented, and
+  # the bridge's tests run in the main build.
   # shellcheck disable=SC2046
   cmake -S "$root" -B "$dir" $(generator_for "$dir") -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_COMPILER="$HAMMER_CLANGXX" \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
     -DHAMMER_SANITIZE="$sanitizers" -DHAMMER_WARNINGS_AS_ERRORS=ON \
-    -DHAMMER_BUILD_TESTS=ON -DHAMMER_BUILD_BENCHMARKS=OFF -DHAMMER_BUILD_FUZZERS=OFF "$@" \
+    -DHAMMER_BUILD_TESTS=ON -DHAMMER_BUILD_BENCHMARKS=OFF -DHAMMER_BUILD_FUZZERS=OFF \
+    -DHAMMER_WITH_ROS2=OFF "$@" \
     >"$dir.configure.log" 2>&1 || { cat "$dir.configure.log"; exit 1; }
 }
 

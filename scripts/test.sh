@@ -13,7 +13,7 @@ source "$root/scripts/deps.sh"
 stages="${HAMMER_STAGES:-sanitize fuzz bench eval unit}"
 has_stage() { [[ " $stages " == *" $1 "* ]]; }
 
-packages=("${HAMMER_BUILD_PACKAGES[@]}")
+packages=("${HAMMER_BUILD_PACKAGES[@]}" "${HAMMER_ROS2_PACKAGES[@]}")
 if has_stage sanitize || has_stage fuzz; then packages+=("${HAMMER_CHECK_PACKAGES[@]}"); fi
 hammer_ensure_packages "${packages[@]}"
 
@@ -22,6 +22,7 @@ build="$root/build"
 echo "== build (Release, warnings are errors)"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHAMMER_WARNINGS_AS_ERRORS=ON \
   -DHAMMER_BUILD_TESTS=ON -DHAMMER_BUILD_EXAMPLES=ON -DHAMMER_BUILD_BENCHMARKS=ON -DHAMMER_BUILD_TOOLS=ON \
+  -DHAMMER_WITH_ROS2=ON \
   ${HAMMER_DATA_DIR:+-DHAMMER_DATA_DIR="$HAMMER_DATA_DIR"} >/dev/null
 cmake --build "$build" -j"$jobs"
 

@@ -1,6 +1,8 @@
 #include "bridge_process.hpp"
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <csignal>
 #include <cstring>
 #include <fstream>
@@ -75,8 +77,12 @@ std::string BridgeProcess::log() const {
 }
 
 unsigned privateDomain(unsigned offset) {
-  // Domains 100..231: two per process id class, far from ROS 2's default 0.
-  return 100 + (static_cast<unsigned>(getpid()) % 66) * 2 + offset % 2;
+  // Each ctest test gets its own range of 40 domains (HAMMER_ROS2_DOMAIN,
+  // set by ros2/CMakeLists.txt), far from ROS 2's default 0; within it the
+  // process id picks two, so that runs of the same test do not meet either.
+  unsigned base = 100;
+  if (const char* env = std::getenv("HAMMER_ROS2_DOMAIN")) base = static_cast<unsigned>(std::strtoul(env, nullptr, 10));
+  return std::min(base, 190u) + (static_cast<unsigned>(getpid()) % 20) * 2 + offset % 2;
 }
 
 }  // namespace peer

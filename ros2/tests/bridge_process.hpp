@@ -47,7 +47,10 @@ class BridgeProcess {
   std::string logPath_;
 };
 
-/** A DDS domain id no other test running now uses: from the process id, plus @p offset (0..1). */
+/**
+ * A DDS domain id no other test running now uses: from $HAMMER_ROS2_DOMAIN
+ * (the test's range, default 100) and the process id, plus @p offset (0..1).
+ */
 unsigned privateDomain(unsigned offset);
 
 }  // namespace peer
