@@ -49,7 +49,8 @@ constexpr std::size_t kFramesPerInterval = 15;
 
 const std::vector<skeleton::Skeleton>& recordingFrames() {
   static const std::vector<skeleton::Skeleton> frames = [] {
-    std::unique_ptr<skeleton::SkeletonReader> reader = skeleton::openRecording(macarena::defaultRecordingPath());
+    std::unique_ptr<skeleton::SkeletonReader> reader =
+        skeleton::openRecording(macarena::defaultRecordingPath());
     std::vector<skeleton::Skeleton> out;
     skeleton::Skeleton f;
     while (reader->next(f)) out.push_back(f);
@@ -92,7 +93,9 @@ class DecisionCounter : public live::EventSink {
 void report(benchmark::State& state, std::vector<double>& latencies) {
   std::sort(latencies.begin(), latencies.end());
   if (latencies.empty()) return;
-  const auto at = [&](double q) { return latencies[static_cast<std::size_t>(q * (latencies.size() - 1))] * 1e3; };
+  const auto at = [&](double q) {
+    return latencies[static_cast<std::size_t>(q * (latencies.size() - 1))] * 1e3;
+  };
   state.counters["p50_ms"] = at(0.5);
   state.counters["p99_ms"] = at(0.99);
 }
@@ -147,9 +150,9 @@ void BM_Ros2EndToEnd(benchmark::State& state) {
   macarena::nao::NaoRobot robot;
   live::FanoutSink sink;
   sink.add(bridge.sink());
-  live::BodyRouter router(ros2::rosBanks(robot, macarena::RecogniserOptions(), bridge.confidencesWriter(),
-                                         bridge.bodyIds()),
-                          sink);
+  live::BodyRouter router(
+      ros2::rosBanks(robot, macarena::RecogniserOptions(), bridge.confidencesWriter(), bridge.bodyIds()),
+      sink);
   bridge.start();
   std::thread consumer([&] { live::run(bridge.source(), router, sink); });
 
@@ -157,7 +160,8 @@ void BM_Ros2EndToEnd(benchmark::State& state) {
   using EventMsg = hammer_msgs::msg::dds_::Event_;
   ros2::peer::Reader<EventMsg, hammer_msgs::msg::dds_::Event_PubSubType> events(peer, "rt/hammer/events",
                                                                                 {true, false, 0});
-  ros2::peer::Writer<visualization_msgs::msg::dds_::MarkerArray_, visualization_msgs::msg::dds_::MarkerArray_PubSubType>
+  ros2::peer::Writer<visualization_msgs::msg::dds_::MarkerArray_,
+                     visualization_msgs::msg::dds_::MarkerArray_PubSubType>
       markers(peer, "rt/body_tracking_data", {true, false, 100});
   // Until both sides have matched, frames may be lost: wait for the first
   // "entered" event, sending the first frame again and again.
@@ -165,11 +169,14 @@ void BM_Ros2EndToEnd(benchmark::State& state) {
   for (int b = 1; b <= kBodies; ++b) first.push_back(frameAt(0, b));
   auto firstArray = ros2::peer::markersOf(first, first[0].time);
   const bool ready = markers.waitForMatch(std::chrono::seconds(20)) &&
-                     ros2::peer::retryUntil(std::chrono::seconds(20), [&] { markers.write(firstArray); }, [&] {
-                       const auto got = events.snapshot();
-                       return std::count_if(got.begin(), got.end(),
-                                            [](const EventMsg& e) { return e.kind_() == "entered"; }) == kBodies;
-                     });
+                     ros2::peer::retryUntil(
+                         std::chrono::seconds(20), [&] { markers.write(firstArray); },
+                         [&] {
+                           const auto got = events.snapshot();
+                           return std::count_if(got.begin(), got.end(), [](const EventMsg& e) {
+                                    return e.kind_() == "entered";
+                                  }) == kBodies;
+                         });
   if (!ready) {
     state.SkipWithError("the bridge and the peer did not match");
   } else {

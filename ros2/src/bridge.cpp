@@ -51,6 +51,11 @@ void DdsEventSink::event(const live::Event& event) {
   r.label = event.label;
   r.confidence = event.confidence;
   events_.publish(r);
+  ++(event.kind == live::EventKind::Decision ? decisions_ : detections_);
+}
+
+std::uint64_t DdsEventSink::published(live::EventKind kind) const {
+  return kind == live::EventKind::Decision ? decisions_.load() : detections_.load();
 }
 
 void DdsEventSink::bodyEntered(std::int64_t body, double time) {
@@ -110,8 +115,8 @@ Bridge::Bridge(const BridgeOptions& options)
     inputReader_ = participant_.createReader(skeletonType(), inputTopic_, options.inputQos);
   }
   if (!options.bodiesTopic.empty()) {
-    bodiesReader_ = participant_.createReader(hri_msgs_msg_dds__IdsList__desc, ddsTopicName(options.bodiesTopic),
-                                              options.outputQos);
+    bodiesReader_ = participant_.createReader(hri_msgs_msg_dds__IdsList__desc,
+                                              ddsTopicName(options.bodiesTopic), options.outputQos);
   }
   waitset_ = Entity(dds_create_waitset(participant_.handle()), "dds_create_waitset");
   stopCondition_ = dds_create_guardcondition(participant_.handle());
@@ -192,7 +197,8 @@ void Bridge::pass(std::vector<BodyFrame>& frames, live::Clock::time_point arriva
     if (haveBodyList_ && trackedBodies_.count(f.body) == 0) {
       if (gatedBodies_.insert(f.body).second) {
         source_.reportError(ParseError(inputTopic_, messages_.load(), 0,
-                                       "body \"" + f.body + "\" is not in the body list " + options_.bodiesTopic +
+                                       "body \"" + f.body + "\" is not in the body list " +
+                                           options_.bodiesTopic +
                                            "; its frames are ignored until it is listed"));
       }
       continue;
@@ -209,7 +215,8 @@ void Bridge::pass(std::vector<BodyFrame>& frames, live::Clock::time_point arriva
 void Bridge::takeInput() {
   std::vector<std::string> problems;
   const auto report = [&]() {
-    for (const std::string& p : problems) source_.reportError(ParseError(inputTopic_, messages_.load(), 0, p));
+    for (const std::string& p : problems)
+      source_.reportError(ParseError(inputTopic_, messages_.load(), 0, p));
     problems.clear();
   };
   if (options_.input == InputKind::Markers) {

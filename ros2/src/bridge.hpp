@@ -97,9 +97,14 @@ class DdsEventSink : public live::EventSink {
   void notice(const std::string& message) override;
   void malformed(const ParseError& error) override;
 
+  /** Decisions (or detections) published so far; any thread. */
+  std::uint64_t published(live::EventKind kind) const;
+
  private:
   EventWriter& events_;
   BodyIds& ids_;
+  std::atomic<std::uint64_t> decisions_{0};
+  std::atomic<std::uint64_t> detections_{0};
 };
 
 /** The bridge (see the file comment). */
@@ -139,6 +144,8 @@ class Bridge {
   /** The participant's GUID (as ros_discovery_info lists it). */
   Guid guid() const { return participant_.guid(); }
 
+  /** Decisions (or detections) published so far. */
+  std::uint64_t published(live::EventKind kind) const { return sink_.published(kind); }
   /** Messages read so far on the skeleton input. */
   std::uint64_t messages() const { return messages_.load(); }
 

@@ -28,7 +28,8 @@ QosPtr makeQos(const QosProfile& profile) {
   // best effort), so a profile means the same thing whoever is the peer.
   dds_qset_reliability(qos.get(), profile.reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
                        DDS_MSECS(100));
-  dds_qset_durability(qos.get(), profile.transientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  dds_qset_durability(qos.get(),
+                      profile.transientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, static_cast<int32_t>(profile.depth));
   return qos;
 }
@@ -41,7 +42,8 @@ std::string loopbackConfig(std::uint32_t domain) {
   return "<CycloneDDS><Domain Id=\"" + std::to_string(domain) +
          "\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
          "<AllowMulticast>false</AllowMulticast></General>"
-         "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>19</MaxAutoParticipantIndex>"
+         "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>19</"
+         "MaxAutoParticipantIndex>"
          "<Peers><Peer Address=\"127.0.0.1\"/></Peers></Discovery></Domain></CycloneDDS>";
 }
 
@@ -77,8 +79,8 @@ void Entity::reset() {
 }
 
 std::string QosProfile::describe() const {
-  return std::string(reliable ? "reliable" : "best effort") + ", " + (transientLocal ? "transient local" : "volatile") +
-         ", keep last " + std::to_string(depth);
+  return std::string(reliable ? "reliable" : "best effort") + ", " +
+         (transientLocal ? "transient local" : "volatile") + ", keep last " + std::to_string(depth);
 }
 
 std::string ddsTopicName(const std::string& rosTopic) {
@@ -88,7 +90,8 @@ std::string ddsTopicName(const std::string& rosTopic) {
   if (name.back() == '/') throw UsageError("ROS topic name \"" + rosTopic + "\" ends with '/'");
   for (std::size_t i = 0; i < name.size(); ++i) {
     const unsigned char c = static_cast<unsigned char>(name[i]);
-    if (c == '/' && i > 0 && name[i - 1] == '/') throw UsageError("ROS topic name \"" + rosTopic + "\" has \"//\"");
+    if (c == '/' && i > 0 && name[i - 1] == '/')
+      throw UsageError("ROS topic name \"" + rosTopic + "\" has \"//\"");
     if (std::isalnum(c) == 0 && c != '_' && c != '/') {
       throw UsageError("ROS topic name \"" + rosTopic + "\" has the character '" + std::string(1, name[i]) +
                        "' (only letters, digits, '_' and '/' are allowed)");
@@ -102,7 +105,8 @@ Participant::Participant(const DomainOptions& options, const std::string& userDa
     throw UsageError("DDS domain id " + std::to_string(options.domain) + " is out of range (0..232)");
   }
   if (options.loopback) {
-    domain_ = Entity(dds_create_domain(options.domain, loopbackConfig(options.domain).c_str()), "dds_create_domain");
+    domain_ = Entity(dds_create_domain(options.domain, loopbackConfig(options.domain).c_str()),
+                     "dds_create_domain");
   }
   QosPtr qos(dds_create_qos());
   dds_qset_userdata(qos.get(), userData.data(), userData.size());

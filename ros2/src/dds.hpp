@@ -116,9 +116,11 @@ class Participant {
   Guid guid() const { return guidOf(participant_.get()); }
 
   /** A writer on DDS topic @p topic of @p type; @throws DdsError */
-  dds_entity_t createWriter(const dds_topic_descriptor_t& type, const std::string& topic, const QosProfile& qos);
+  dds_entity_t createWriter(const dds_topic_descriptor_t& type, const std::string& topic,
+                            const QosProfile& qos);
   /** A reader on DDS topic @p topic of @p type; @throws DdsError */
-  dds_entity_t createReader(const dds_topic_descriptor_t& type, const std::string& topic, const QosProfile& qos);
+  dds_entity_t createReader(const dds_topic_descriptor_t& type, const std::string& topic,
+                            const QosProfile& qos);
 
   /** The GUID of any entity; @throws DdsError */
   static Guid guidOf(dds_entity_t entity);

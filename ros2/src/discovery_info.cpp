@@ -19,13 +19,14 @@ void copyBounded(char (&target)[257], const std::string& value, const char* what
 
 }  // namespace
 
-DiscoveryInfo::DiscoveryInfo(Participant& participant, const std::string& nodeNamespace, const std::string& nodeName)
+DiscoveryInfo::DiscoveryInfo(Participant& participant, const std::string& nodeNamespace,
+                             const std::string& nodeName)
     : participant_(participant), namespace_(nodeNamespace), name_(nodeName) {
   char probe[257];
   copyBounded(probe, namespace_, "node namespace");
   copyBounded(probe, name_, "node name");
-  writer_ = participant_.createWriter(rmw_dds_common_msg_dds__ParticipantEntitiesInfo__desc, kDiscoveryInfoTopic,
-                                      QosProfile::latched());
+  writer_ = participant_.createWriter(rmw_dds_common_msg_dds__ParticipantEntitiesInfo__desc,
+                                      kDiscoveryInfoTopic, QosProfile::latched());
 }
 
 DiscoveryInfo::Gid DiscoveryInfo::gidOf(const Guid& guid) {

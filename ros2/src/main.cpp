@@ -7,9 +7,9 @@
 //
 // Expected output beside a tracker that publishes /body_tracking_data:
 //
-//   hammer-ros2: node /hammer_ros2 on DDS domain 0, reading visualization_msgs/MarkerArray from /body_tracking_data
-//   body 1 entered at 1.00 s
-//   body 1  decision 0  1.00-1.47 s  (resting, resting)  confidence 0.97
+//   hammer-ros2: node /hammer_ros2 on DDS domain 0, reading visualization_msgs/MarkerArray from
+//   /body_tracking_data body 1 entered at 1.00 s body 1  decision 0  1.00-1.47 s  (resting, resting)
+//   confidence 0.97
 //   ...
 //   hammer-ros2: 1446 messages, 1446 frames, 1 bodies, 96 decisions, 3 detections; latency ...
 //
@@ -178,24 +178,11 @@ Arguments parse(int argc, char** argv) {
     }
   }
   if (a.bridge.eventsTopic.empty()) throw UsageError("--events-topic cannot be none");
-  const std::string& input = a.bridge.input == ros2::InputKind::Markers ? a.bridge.markersTopic : a.bridge.skeletonTopic;
+  const std::string& input =
+      a.bridge.input == ros2::InputKind::Markers ? a.bridge.markersTopic : a.bridge.skeletonTopic;
   if (input.empty()) throw UsageError("the input topic cannot be none");
   return a;
 }
-
-std::string milliseconds(double seconds) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3f ms", seconds * 1e3);
-  return buffer;
-}
-
-/** Counts the events for the summary. */
-class Counter : public live::EventSink {
- public:
-  void event(const live::Event& e) override { ++(e.kind == live::EventKind::Decision ? decisions : detections); }
-  std::uint64_t decisions = 0;
-  std::uint64_t detections = 0;
-};
 
 int run(const Arguments& args) {
   // SIGINT and SIGTERM stop the bridge: blocked here, before Cyclone DDS
@@ -215,25 +202,24 @@ int run(const Arguments& args) {
 
   live::TextSink textSink(text, !args.quiet);
   live::LatencyRecorder latency;
-  Counter counter;
   std::unique_ptr<ros2::ImitationSink> imitation;
-  if (bridge.trajectoryWriter() != nullptr) imitation.reset(new ros2::ImitationSink(*bridge.trajectoryWriter(), args.interval));
+  if (bridge.trajectoryWriter() != nullptr)
+    imitation.reset(new ros2::ImitationSink(*bridge.trajectoryWriter(), args.interval));
   live::FanoutSink sink;
   sink.add(bridge.sink());
   // The latency is measured once the event is on the wire, before the rest.
   sink.add(latency);
   if (imitation) sink.add(*imitation);
   sink.add(textSink);
-  sink.add(counter);
-  live::BodyRouter router(ros2::rosBanks(robot, recogniser, bridge.confidencesWriter(), bridge.bodyIds()), sink,
-                          args.router);
+  live::BodyRouter router(ros2::rosBanks(robot, recogniser, bridge.confidencesWriter(), bridge.bodyIds()),
+                          sink, args.router);
 
   const std::string input = args.bridge.input == ros2::InputKind::Markers
                                 ? "visualization_msgs/MarkerArray from " + args.bridge.markersTopic
                                 : "hammer_msgs/Skeleton from " + args.bridge.skeletonTopic;
   text << "hammer-ros2: node " << args.bridge.nodeNamespace << args.bridge.nodeName << " on DDS domain "
-       << args.bridge.domain.domain << (args.bridge.domain.loopback ? " (127.0.0.1 only)" : "") << ", reading "
-       << input << ", events on " << args.bridge.eventsTopic << "\n";
+       << args.bridge.domain.domain << (args.bridge.domain.loopback ? " (127.0.0.1 only)" : "")
+       << ", reading " << input << ", events on " << args.bridge.eventsTopic << "\n";
   text.flush();
 
   std::thread waiter([&signals, &bridge] {
@@ -262,13 +248,16 @@ int run(const Arguments& args) {
   const live::SourceStats s = bridge.source().stats();
   const live::RouterStats r = router.stats();
   text << "hammer-ros2: " << bridge.messages() << " messages, " << s.frames << " frames, " << r.created
-       << " bodies, " << counter.decisions << " decisions, " << counter.detections << " detections";
+       << " bodies, " << bridge.published(live::EventKind::Decision) << " decisions, "
+       << bridge.published(live::EventKind::Detection) << " detections";
   if (s.dropped != 0) text << ", " << s.dropped << " frames dropped (queue full)";
   if (s.malformed != 0) text << ", " << s.malformed << " problems reported";
   if (r.failed != 0) text << ", " << r.failed << " frames not usable";
   if (latency.count() != 0) {
-    text << "; latency from message arrival to event p50 " << milliseconds(latency.percentile(0.5)) << ", p99 "
-         << milliseconds(latency.percentile(0.99));
+    char figures[96];
+    std::snprintf(figures, sizeof figures, "; latency from message arrival to event p50 %.3f ms, p99 %.3f ms",
+                  latency.percentile(0.5) * 1e3, latency.percentile(0.99) * 1e3);
+    text << figures;
   }
   text << "\n";
   text.flush();

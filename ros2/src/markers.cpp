@@ -29,7 +29,8 @@ std::string number(double v) {
 // Empty if @p p is usable, else why not.
 std::string positionProblem(const skeleton::Vector3& p) {
   const std::string text = "(" + number(p.x) + ", " + number(p.y) + ", " + number(p.z) + ")";
-  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return "position " + text + " is not finite";
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+    return "position " + text + " is not finite";
   if (std::fabs(p.x) > kMaxCoordinate || std::fabs(p.y) > kMaxCoordinate || std::fabs(p.z) > kMaxCoordinate) {
     return "position " + text + " is out of range (more than " + number(kMaxCoordinate) + " m)";
   }
@@ -138,8 +139,9 @@ std::vector<BodyFrame> framesFromMarkers(const visualization_msgs_msg_dds__Marke
     const long body = m.id_ / kMarkerIdsPerBody;
     const int jointIndex = m.id_ % kMarkerIdsPerBody;
     if (jointIndex >= kAzureKinectJointCount) {
-      problems.push_back(where + ": joint index " + std::to_string(jointIndex) + " is not an Azure Kinect joint (0.." +
-                         std::to_string(kAzureKinectJointCount - 1) + ")");
+      problems.push_back(where + ": joint index " + std::to_string(jointIndex) +
+                         " is not an Azure Kinect joint (0.." + std::to_string(kAzureKinectJointCount - 1) +
+                         ")");
       continue;
     }
     auto found = slot.find(body);

@@ -67,9 +67,9 @@ const std::array<AzureKinectJoint, kAzureKinectJointCount>& azureKinectJoints();
 
 /** The frame of one body in one message. */
 struct BodyFrame {
-  std::string body;         ///< body id as the message names it ("3", "bdy_a1")
-  std::string frameId;      ///< header.frame_id of the message
-  skeleton::Skeleton frame; ///< time = header stamp in seconds
+  std::string body;          ///< body id as the message names it ("3", "bdy_a1")
+  std::string frameId;       ///< header.frame_id of the message
+  skeleton::Skeleton frame;  ///< time = header stamp in seconds
 };
 
 /**

@@ -64,8 +64,10 @@ void EventWriter::publish(const EventRecord& event) {
   write(writer_, &m, "hammer_msgs/Event");
 }
 
-ConfidencesWriter::ConfidencesWriter(Participant& participant, const std::string& rosTopic, const QosProfile& qos)
-    : writer_(participant.createWriter(hammer_msgs_msg_dds__Confidences__desc, ddsTopicName(rosTopic), qos)) {}
+ConfidencesWriter::ConfidencesWriter(Participant& participant, const std::string& rosTopic,
+                                     const QosProfile& qos)
+    : writer_(participant.createWriter(hammer_msgs_msg_dds__Confidences__desc, ddsTopicName(rosTopic), qos)) {
+}
 
 void ConfidencesWriter::publish(const std::string& body, double time, const std::vector<std::string>& names,
                                 const std::vector<double>& values, const std::string& frameId) {
@@ -80,8 +82,10 @@ void ConfidencesWriter::publish(const std::string& body, double time, const std:
   write(writer_, &m, "hammer_msgs/Confidences");
 }
 
-TrajectoryWriter::TrajectoryWriter(Participant& participant, const std::string& rosTopic, const QosProfile& qos)
-    : writer_(participant.createWriter(trajectory_msgs_msg_dds__JointTrajectory__desc, ddsTopicName(rosTopic), qos)) {}
+TrajectoryWriter::TrajectoryWriter(Participant& participant, const std::string& rosTopic,
+                                   const QosProfile& qos)
+    : writer_(participant.createWriter(trajectory_msgs_msg_dds__JointTrajectory__desc, ddsTopicName(rosTopic),
+                                       qos)) {}
 
 void TrajectoryWriter::publish(double time, const std::vector<std::string>& jointNames,
                                const std::vector<TrajectoryPoint>& points, const std::string& frameId) {
@@ -90,12 +94,13 @@ void TrajectoryWriter::publish(double time, const std::vector<std::string>& join
   for (std::size_t i = 0; i < points.size(); ++i) {
     const TrajectoryPoint& p = points[i];
     if (p.positions.size() != jointNames.size()) {
-      throw UsageError("JointTrajectory point " + std::to_string(i) + " has " + std::to_string(p.positions.size()) +
-                       " positions for " + std::to_string(jointNames.size()) + " joints");
+      throw UsageError("JointTrajectory point " + std::to_string(i) + " has " +
+                       std::to_string(p.positions.size()) + " positions for " +
+                       std::to_string(jointNames.size()) + " joints");
     }
     trajectory_msgs_msg_dds__JointTrajectoryPoint_& o = out[i];
-    o.positions_ = {length(p.positions.size()), length(p.positions.size()), const_cast<double*>(p.positions.data()),
-                    false};
+    o.positions_ = {length(p.positions.size()), length(p.positions.size()),
+                    const_cast<double*>(p.positions.data()), false};
     o.velocities_ = {0, 0, nullptr, false};
     o.accelerations_ = {0, 0, nullptr, false};
     o.effort_ = {0, 0, nullptr, false};

@@ -81,8 +81,8 @@ class TrajectoryWriter {
   /** @throws DdsError */
   TrajectoryWriter(Participant& participant, const std::string& rosTopic, const QosProfile& qos);
   /** @throws UsageError if a point has not one position per joint */
-  void publish(double time, const std::vector<std::string>& jointNames, const std::vector<TrajectoryPoint>& points,
-               const std::string& frameId);
+  void publish(double time, const std::vector<std::string>& jointNames,
+               const std::vector<TrajectoryPoint>& points, const std::string& frameId);
   dds_entity_t handle() const { return writer_; }
 
  private:

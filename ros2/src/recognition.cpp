@@ -60,7 +60,8 @@ void ImitationSink::event(const live::Event& event) {
   if (!haveLeft || !haveRight) return;  // not a Macarena decision
   std::vector<double>& q = point_[0].positions;
   q.clear();
-  for (const auto& arm : {std::make_pair(macarena::Arm::Left, left), std::make_pair(macarena::Arm::Right, right)}) {
+  for (const auto& arm :
+       {std::make_pair(macarena::Arm::Left, left), std::make_pair(macarena::Arm::Right, right)}) {
     const macarena::nao::ArmJoints j = macarena::nao::poseJoints(arm.first, arm.second);
     q.insert(q.end(), {j.shoulderPitch, j.shoulderRoll, j.elbowYaw, j.elbowRoll});
   }

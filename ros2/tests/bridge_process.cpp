@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cstdlib>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -81,7 +81,8 @@ unsigned privateDomain(unsigned offset) {
   // set by ros2/CMakeLists.txt), far from ROS 2's default 0; within it the
   // process id picks two, so that runs of the same test do not meet either.
   unsigned base = 100;
-  if (const char* env = std::getenv("HAMMER_ROS2_DOMAIN")) base = static_cast<unsigned>(std::strtoul(env, nullptr, 10));
+  if (const char* env = std::getenv("HAMMER_ROS2_DOMAIN"))
+    base = static_cast<unsigned>(std::strtoul(env, nullptr, 10));
   return std::min(base, 190u) + (static_cast<unsigned>(getpid()) % 20) * 2 + offset % 2;
 }
 

@@ -25,7 +25,8 @@ class BridgeProcess {
    * Starts @p program with @p arguments, stdout and stderr to @p logPath.
    * @throws std::runtime_error if it cannot be started
    */
-  BridgeProcess(const std::string& program, const std::vector<std::string>& arguments, const std::string& logPath);
+  BridgeProcess(const std::string& program, const std::vector<std::string>& arguments,
+                const std::string& logPath);
   /** stop() */
   ~BridgeProcess();
   BridgeProcess(const BridgeProcess&) = delete;

@@ -4,9 +4,9 @@
 #include <stdexcept>
 #include <thread>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 namespace HAMMER {
 namespace ros2 {
@@ -45,7 +45,8 @@ Participant::Participant(std::uint32_t domain) {
   if (participant_ == nullptr) throw std::runtime_error("Fast DDS: cannot create a participant");
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-  if (publisher_ == nullptr || subscriber_ == nullptr) throw std::runtime_error("Fast DDS: no publisher/subscriber");
+  if (publisher_ == nullptr || subscriber_ == nullptr)
+    throw std::runtime_error("Fast DDS: no publisher/subscriber");
 }
 
 Participant::~Participant() {
@@ -82,26 +83,29 @@ void Participant::on_participant_discovery(dds::DomainParticipant*, rtps::Partic
   remote_.insert(guidBytes(info.info.m_guid));
 }
 
-dds::DataWriterQos writerQos(const PeerQos& qos) {
-  // Every policy set explicitly: Fast DDS writers default to transient local.
-  dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
+namespace {
+
+// Every policy set explicitly: Fast DDS writers default to transient local,
+// its readers to best effort.
+template <typename EndpointQos>
+EndpointQos withPolicies(EndpointQos q, const PeerQos& qos) {
   q.reliability().kind = qos.reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = qos.transientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  q.durability().kind =
+      qos.transientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
   q.history().kind = qos.depth > 0 ? dds::KEEP_LAST_HISTORY_QOS : dds::KEEP_ALL_HISTORY_QOS;
   if (qos.depth > 0) q.history().depth = qos.depth;
+  return q;
+}
+
+}  // namespace
+
+dds::DataWriterQos writerQos(const PeerQos& qos) {
+  dds::DataWriterQos q = withPolicies(dds::DATAWRITER_QOS_DEFAULT, qos);
   q.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
   return q;
 }
 
-dds::DataReaderQos readerQos(const PeerQos& qos) {
-  // Fast DDS readers default to best effort.
-  dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
-  q.reliability().kind = qos.reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = qos.transientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = qos.depth > 0 ? dds::KEEP_LAST_HISTORY_QOS : dds::KEEP_ALL_HISTORY_QOS;
-  if (qos.depth > 0) q.history().depth = qos.depth;
-  return q;
-}
+dds::DataReaderQos readerQos(const PeerQos& qos) { return withPolicies(dds::DATAREADER_QOS_DEFAULT, qos); }
 
 bool waitUntil(std::mutex& mutex, std::condition_variable& cv, std::chrono::milliseconds timeout,
                const std::function<bool()>& predicate) {
@@ -128,26 +132,46 @@ bool retryUntil(std::chrono::milliseconds timeout, const std::function<void()>& 
 int azureKinectIndex(skeleton::Joint joint) {
   using skeleton::Joint;
   switch (joint) {
-    case Joint::HipCenter: return 0;
-    case Joint::Spine: return 1;
-    case Joint::ShoulderCenter: return 3;
-    case Joint::LeftShoulder: return 5;
-    case Joint::LeftElbow: return 6;
-    case Joint::LeftWrist: return 7;
-    case Joint::LeftHand: return 8;
-    case Joint::RightShoulder: return 12;
-    case Joint::RightElbow: return 13;
-    case Joint::RightWrist: return 14;
-    case Joint::RightHand: return 15;
-    case Joint::LeftHip: return 18;
-    case Joint::LeftKnee: return 19;
-    case Joint::LeftAnkle: return 20;
-    case Joint::LeftFoot: return 21;
-    case Joint::RightHip: return 22;
-    case Joint::RightKnee: return 23;
-    case Joint::RightAnkle: return 24;
-    case Joint::RightFoot: return 25;
-    case Joint::Head: return 26;
+    case Joint::HipCenter:
+      return 0;
+    case Joint::Spine:
+      return 1;
+    case Joint::ShoulderCenter:
+      return 3;
+    case Joint::LeftShoulder:
+      return 5;
+    case Joint::LeftElbow:
+      return 6;
+    case Joint::LeftWrist:
+      return 7;
+    case Joint::LeftHand:
+      return 8;
+    case Joint::RightShoulder:
+      return 12;
+    case Joint::RightElbow:
+      return 13;
+    case Joint::RightWrist:
+      return 14;
+    case Joint::RightHand:
+      return 15;
+    case Joint::LeftHip:
+      return 18;
+    case Joint::LeftKnee:
+      return 19;
+    case Joint::LeftAnkle:
+      return 20;
+    case Joint::LeftFoot:
+      return 21;
+    case Joint::RightHip:
+      return 22;
+    case Joint::RightKnee:
+      return 23;
+    case Joint::RightAnkle:
+      return 24;
+    case Joint::RightFoot:
+      return 25;
+    case Joint::Head:
+      return 26;
   }
   return -1;
 }
@@ -158,7 +182,8 @@ void setStamp(double seconds, std::int32_t& sec, std::uint32_t& nanosec) {
   nanosec = static_cast<std::uint32_t>(ns % 1000000000LL);
 }
 
-visualization_msgs::msg::dds_::MarkerArray_ markersOf(const std::vector<skeleton::Skeleton>& bodies, double time) {
+visualization_msgs::msg::dds_::MarkerArray_ markersOf(const std::vector<skeleton::Skeleton>& bodies,
+                                                      double time) {
   visualization_msgs::msg::dds_::MarkerArray_ array;
   for (const skeleton::Skeleton& body : bodies) {
     for (skeleton::Joint joint : skeleton::allJoints()) {

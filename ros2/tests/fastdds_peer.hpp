@@ -157,7 +157,8 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   Reader& operator=(const Reader&) = delete;
 
   /** Waits until @p predicate holds on the samples received so far. */
-  bool waitFor(std::chrono::milliseconds timeout, const std::function<bool(const std::vector<T>&)>& predicate) {
+  bool waitFor(std::chrono::milliseconds timeout,
+               const std::function<bool(const std::vector<T>&)>& predicate) {
     return waitUntil(mutex_, cv_, timeout, [&] { return predicate(samples_); });
   }
   std::vector<T> snapshot() {
@@ -205,7 +206,8 @@ int azureKinectIndex(skeleton::Joint joint);
  * @p time: one SPHERE per tracked joint, id = body * 100 + joint index,
  * positions turned back into the depth camera's frame (-x, -y, z).
  */
-visualization_msgs::msg::dds_::MarkerArray_ markersOf(const std::vector<skeleton::Skeleton>& bodies, double time);
+visualization_msgs::msg::dds_::MarkerArray_ markersOf(const std::vector<skeleton::Skeleton>& bodies,
+                                                      double time);
 
 /** ROS time of @p seconds, as whole nanoseconds (what the bridge does). */
 void setStamp(double seconds, std::int32_t& sec, std::uint32_t& nanosec);

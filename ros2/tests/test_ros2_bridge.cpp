@@ -125,7 +125,8 @@ struct Session {
   std::size_t reported(int jointIndex) {
     const std::string text = "joint index " + std::to_string(jointIndex) + " is not";
     std::size_t n = 0;
-    for (const EventMsg& e : ofKind(events.snapshot(), "rejected")) n += e.label_().find(text) != std::string::npos;
+    for (const EventMsg& e : ofKind(events.snapshot(), "rejected"))
+      n += e.label_().find(text) != std::string::npos;
     return n;
   }
   /**
@@ -134,7 +135,8 @@ struct Session {
    */
   bool handshake() {
     MarkerArray first = probe(kFirstProbe);
-    return peer::retryUntil(kTimeout, [&] { markers.write(first); }, [&] { return reported(kFirstProbe) > 0; });
+    return peer::retryUntil(
+        kTimeout, [&] { markers.write(first); }, [&] { return reported(kFirstProbe) > 0; });
   }
   /**
    * Sends one more probe and waits for its report: the bridge handles its
@@ -144,7 +146,8 @@ struct Session {
   bool drain() {
     MarkerArray last = probe(kLastProbe);
     markers.write(last);
-    return peer::retryUntil(kTimeout, [] {}, [&] { return reported(kLastProbe) == 1; });
+    return peer::retryUntil(
+        kTimeout, [] {}, [&] { return reported(kLastProbe) == 1; });
   }
   static constexpr int kFirstProbe = 99;
   static constexpr int kLastProbe = 98;
@@ -195,7 +198,8 @@ TEST(Ros2Bridge, RecordingAsAzureKinectMarkersGivesTheFileRunsEvents) {
   ASSERT_TRUE(s.drain()) << s.bridge.log();
   const int status = s.stop();
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << s.bridge.log();
-  ASSERT_TRUE(s.events.waitFor(kTimeout, [](const auto& got) { return retiredAtEnd(got, "0"); })) << s.bridge.log();
+  ASSERT_TRUE(s.events.waitFor(kTimeout, [](const auto& got) { return retiredAtEnd(got, "0"); }))
+      << s.bridge.log();
 
   std::vector<EventMsg> got;
   for (const EventMsg& e : s.events.snapshot()) {
@@ -223,11 +227,13 @@ TEST(Ros2Bridge, RecordingAsAzureKinectMarkersGivesTheFileRunsEvents) {
     const std::vector<std::uint8_t> gid(i.gid_().data_().begin(), i.gid_().data_().begin() + 16);
     if (remote.count(gid) == 0 || i.node_entities_info_seq_().size() != 1) continue;
     const auto& node = i.node_entities_info_seq_()[0];
-    if (std::string(node.node_name_().c_str()) != "hammer_ros2" || std::string(node.node_namespace_().c_str()) != "/") {
+    if (std::string(node.node_name_().c_str()) != "hammer_ros2" ||
+        std::string(node.node_namespace_().c_str()) != "/") {
       continue;
     }
     for (const auto& w : node.writer_gid_seq_()) {
-      listed = listed || writers.count(std::vector<std::uint8_t>(w.data_().begin(), w.data_().begin() + 16)) == 1;
+      listed =
+          listed || writers.count(std::vector<std::uint8_t>(w.data_().begin(), w.data_().begin() + 16)) == 1;
     }
   }
   EXPECT_TRUE(listed);
@@ -282,7 +288,8 @@ TEST(Ros2Bridge, MalformedInputIsReportedAndTheBridgeGoesOn) {
   ASSERT_TRUE(s.drain()) << s.bridge.log();
   const int status = s.stop();
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << s.bridge.log();
-  ASSERT_TRUE(s.events.waitFor(kTimeout, [](const auto& got) { return retiredAtEnd(got, "1"); })) << s.bridge.log();
+  ASSERT_TRUE(s.events.waitFor(kTimeout, [](const auto& got) { return retiredAtEnd(got, "1"); }))
+      << s.bridge.log();
 
   const std::vector<EventMsg> all = s.events.snapshot();
   // Every problem was reported, each once, with what was wrong.

@@ -46,15 +46,21 @@ std::string trim(const std::string& s) {
 }
 
 std::string idlPrimitive(const std::string& type) {
-  static const std::map<std::string, std::string> table = {
-      {"bool", "boolean"},         {"byte", "octet"},
-      {"char", "octet"},           {"int8", "octet"},
-      {"uint8", "octet"},          {"int16", "short"},
-      {"uint16", "unsigned short"}, {"int32", "long"},
-      {"uint32", "unsigned long"}, {"int64", "long long"},
-      {"uint64", "unsigned long long"}, {"float32", "float"},
-      {"float64", "double"},       {"string", "string"},
-      {"wstring", "wstring"}};
+  static const std::map<std::string, std::string> table = {{"bool", "boolean"},
+                                                           {"byte", "octet"},
+                                                           {"char", "octet"},
+                                                           {"int8", "octet"},
+                                                           {"uint8", "octet"},
+                                                           {"int16", "short"},
+                                                           {"uint16", "unsigned short"},
+                                                           {"int32", "long"},
+                                                           {"uint32", "unsigned long"},
+                                                           {"int64", "long long"},
+                                                           {"uint64", "unsigned long long"},
+                                                           {"float32", "float"},
+                                                           {"float64", "double"},
+                                                           {"string", "string"},
+                                                           {"wstring", "wstring"}};
   const auto it = table.find(type);
   return it == table.end() ? "" : it->second;
 }
@@ -88,7 +94,8 @@ Expected expectedIdl(const std::string& msg, const std::string& package) {
     const auto hash = line.find('#');
     const auto equals = line.find('=');
     // A comment starts at '#' unless it is inside a constant's value.
-    if (hash != std::string::npos && (equals == std::string::npos || hash < equals)) line = line.substr(0, hash);
+    if (hash != std::string::npos && (equals == std::string::npos || hash < equals))
+      line = line.substr(0, hash);
     line = trim(line);
     if (line.empty()) continue;
     const auto space = line.find(' ');
@@ -100,7 +107,8 @@ Expected expectedIdl(const std::string& msg, const std::string& package) {
       const std::string name = trim(rest.substr(0, rest.find('=')));
       std::string value = trim(rest.substr(rest.find('=') + 1));
       if (type == "string") {
-        if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'')) value = value.substr(1, value.size() - 2);
+        if (value.size() >= 2 && (value.front() == '"' || value.front() == '\''))
+          value = value.substr(1, value.size() - 2);
         value = "\"" + value + "\"";
       } else if (type == "bool") {
         value = (value == "true" || value == "True" || value == "1") ? "TRUE" : "FALSE";

@@ -19,8 +19,8 @@
 
 namespace {
 
-using HAMMER::ros2::BodyIds;
 using HAMMER::ros2::BodyFrame;
+using HAMMER::ros2::BodyIds;
 using HAMMER::skeleton::Joint;
 
 // MarkerArray C structs that own their storage.
@@ -28,7 +28,8 @@ struct Markers {
   std::vector<visualization_msgs_msg_dds__Marker_> markers;
   std::string frameId = "depth_camera_link";
 
-  void add(int id, double x, double y, double z, int32_t sec = 12, uint32_t nanosec = 500000000u, int action = 0) {
+  void add(int id, double x, double y, double z, int32_t sec = 12, uint32_t nanosec = 500000000u,
+           int action = 0) {
     visualization_msgs_msg_dds__Marker_ m;
     std::memset(&m, 0, sizeof m);
     m.header_.stamp_.sec_ = sec;
@@ -44,7 +45,8 @@ struct Markers {
   }
   visualization_msgs_msg_dds__MarkerArray_ message() {
     visualization_msgs_msg_dds__MarkerArray_ a;
-    a.markers_ = {static_cast<uint32_t>(markers.size()), static_cast<uint32_t>(markers.size()), markers.data(), false};
+    a.markers_ = {static_cast<uint32_t>(markers.size()), static_cast<uint32_t>(markers.size()),
+                  markers.data(), false};
     return a;
   }
 };
@@ -65,10 +67,10 @@ TEST(Ros2Markers, AzureKinectTableMapsEveryHammerJointOnce) {
 
 TEST(Ros2Markers, BodiesJointsAndFrameOfAnAzureKinectMarkerArray) {
   Markers m;
-  m.add(1 * 100 + 5, 0.2, -0.5, 2.0);    // body 1 SHOULDER_LEFT
-  m.add(1 * 100 + 6, 0.3, -0.3, 2.1);    // body 1 ELBOW_LEFT
-  m.add(1 * 100 + 9, 0.4, -0.2, 2.2);    // body 1 HANDTIP_LEFT: no HAMMER joint
-  m.add(4 * 100 + 26, -0.1, -0.8, 3.0);  // body 4 HEAD
+  m.add(1 * 100 + 5, 0.2, -0.5, 2.0);               // body 1 SHOULDER_LEFT
+  m.add(1 * 100 + 6, 0.3, -0.3, 2.1);               // body 1 ELBOW_LEFT
+  m.add(1 * 100 + 9, 0.4, -0.2, 2.2);               // body 1 HANDTIP_LEFT: no HAMMER joint
+  m.add(4 * 100 + 26, -0.1, -0.8, 3.0);             // body 4 HEAD
   m.add(4 * 100 + 26, 0, 0, 0, 12, 500000000u, 3);  // DELETEALL: ignored
   std::vector<std::string> problems;
   auto msg = m.message();
@@ -107,7 +109,8 @@ TEST(Ros2Markers, BadMarkersAreReportedAndTheRestIsUsed) {
   ASSERT_EQ(problems.size(), 6u);
   EXPECT_NE(problems[0].find("SHOULDER_LEFT: position (nan"), std::string::npos) << problems[0];
   EXPECT_NE(problems[1].find("out of range"), std::string::npos) << problems[1];
-  EXPECT_NE(problems[2].find("joint index 40 is not an Azure Kinect joint"), std::string::npos) << problems[2];
+  EXPECT_NE(problems[2].find("joint index 40 is not an Azure Kinect joint"), std::string::npos)
+      << problems[2];
   EXPECT_NE(problems[3].find("negative id"), std::string::npos) << problems[3];
   EXPECT_NE(problems[4].find("duplicate joint"), std::string::npos) << problems[4];
   EXPECT_NE(problems[5].find("nanosec 2000000000"), std::string::npos) << problems[5];

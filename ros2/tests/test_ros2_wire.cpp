@@ -38,8 +38,10 @@ TEST(Ros2Wire, CycloneWritesFastDdsReads) {
   options.loopback = true;
   HAMMER::ros2::Participant cyclone(options, "enclave=/;");
   HAMMER::ros2::EventWriter events(cyclone, "/hammer/events", HAMMER::ros2::QosProfile::rosDefault());
-  HAMMER::ros2::ConfidencesWriter confidences(cyclone, "/hammer/confidences", HAMMER::ros2::QosProfile::rosDefault());
-  HAMMER::ros2::TrajectoryWriter trajectory(cyclone, "/nao/trajectory", HAMMER::ros2::QosProfile::rosDefault());
+  HAMMER::ros2::ConfidencesWriter confidences(cyclone, "/hammer/confidences",
+                                              HAMMER::ros2::QosProfile::rosDefault());
+  HAMMER::ros2::TrajectoryWriter trajectory(cyclone, "/nao/trajectory",
+                                            HAMMER::ros2::QosProfile::rosDefault());
   HAMMER::ros2::DiscoveryInfo info(cyclone, "/", "hammer_ros2");
   info.addWriter(events.handle());
   info.publish();
@@ -47,8 +49,9 @@ TEST(Ros2Wire, CycloneWritesFastDdsReads) {
   peer::Participant fast(domain);
   peer::Reader<msg::Event_, msg::Event_PubSubType> eventReader(fast, "rt/hammer/events", {true, false, 100});
   peer::Reader<msg::Confidences_, msg::Confidences_PubSubType> confidenceReader(fast, "rt/hammer/confidences",
-                                                                               {true, false, 100});
-  peer::Reader<trajectory_msgs::msg::dds_::JointTrajectory_, trajectory_msgs::msg::dds_::JointTrajectory_PubSubType>
+                                                                                {true, false, 100});
+  peer::Reader<trajectory_msgs::msg::dds_::JointTrajectory_,
+               trajectory_msgs::msg::dds_::JointTrajectory_PubSubType>
       trajectoryReader(fast, "rt/nao/trajectory", {true, false, 100});
   peer::Reader<rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_,
                rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_PubSubType>
@@ -73,11 +76,12 @@ TEST(Ros2Wire, CycloneWritesFastDdsReads) {
   // Volatile writers: a sample reaches a reader only once both sides have
   // matched, so write until one got through, then check a fresh one.
   HAMMER::ros2::EventRecord e{"7", 12.5, "detection", "macarena", 0.75, "depth_camera_link"};
-  ASSERT_TRUE(peer::retryUntil(kTimeout, [&] { events.publish(e); },
-                               [&] { return !eventReader.snapshot().empty(); }));
+  ASSERT_TRUE(peer::retryUntil(
+      kTimeout, [&] { events.publish(e); }, [&] { return !eventReader.snapshot().empty(); }));
   e.label = "the one checked";
   events.publish(e);
-  ASSERT_TRUE(eventReader.waitFor(kTimeout, [](const auto& s) { return s.back().label_() == "the one checked"; }));
+  ASSERT_TRUE(
+      eventReader.waitFor(kTimeout, [](const auto& s) { return s.back().label_() == "the one checked"; }));
   const msg::Event_ got = eventReader.snapshot().back();
   EXPECT_EQ(got.body_id_(), "7");
   EXPECT_EQ(got.kind_(), "detection");
@@ -88,8 +92,9 @@ TEST(Ros2Wire, CycloneWritesFastDdsReads) {
 
   const std::vector<std::string> names = {"left_extended", "right_crossed"};
   const std::vector<double> values = {0.25, -1.5};
-  ASSERT_TRUE(peer::retryUntil(kTimeout, [&] { confidences.publish("bdy", 1.0, names, values, ""); },
-                               [&] { return !confidenceReader.snapshot().empty(); }));
+  ASSERT_TRUE(peer::retryUntil(
+      kTimeout, [&] { confidences.publish("bdy", 1.0, names, values, ""); },
+      [&] { return !confidenceReader.snapshot().empty(); }));
   const msg::Confidences_ c = confidenceReader.snapshot().back();
   EXPECT_EQ(c.body_id_(), "bdy");
   EXPECT_EQ(c.pair_names_(), names);
@@ -97,8 +102,9 @@ TEST(Ros2Wire, CycloneWritesFastDdsReads) {
 
   const std::vector<std::string> joints = {"LShoulderPitch", "LShoulderRoll"};
   const std::vector<HAMMER::ros2::TrajectoryPoint> points = {{{0.1, 0.2}, 0.5}, {{0.3, 0.4}, 1.25}};
-  ASSERT_TRUE(peer::retryUntil(kTimeout, [&] { trajectory.publish(2.0, joints, points, "torso"); },
-                               [&] { return !trajectoryReader.snapshot().empty(); }));
+  ASSERT_TRUE(peer::retryUntil(
+      kTimeout, [&] { trajectory.publish(2.0, joints, points, "torso"); },
+      [&] { return !trajectoryReader.snapshot().empty(); }));
   const auto t = trajectoryReader.snapshot().back();
   EXPECT_EQ(t.joint_names_(), joints);
   ASSERT_EQ(t.points_().size(), 2u);
@@ -114,11 +120,12 @@ TEST(Ros2Wire, FastDdsWritesMarkersCycloneReads) {
   options.domain = domain;
   options.loopback = true;
   HAMMER::ros2::Participant cyclone(options, "enclave=/;");
-  const dds_entity_t reader = cyclone.createReader(HAMMER::ros2::markerArrayType(),
-                                                   "rt/body_tracking_data", HAMMER::ros2::QosProfile::rosDefault());
+  const dds_entity_t reader = cyclone.createReader(HAMMER::ros2::markerArrayType(), "rt/body_tracking_data",
+                                                   HAMMER::ros2::QosProfile::rosDefault());
 
   peer::Participant fast(domain);
-  peer::Writer<visualization_msgs::msg::dds_::MarkerArray_, visualization_msgs::msg::dds_::MarkerArray_PubSubType>
+  peer::Writer<visualization_msgs::msg::dds_::MarkerArray_,
+               visualization_msgs::msg::dds_::MarkerArray_PubSubType>
       writer(fast, "rt/body_tracking_data", {true, false, 10});
   ASSERT_TRUE(writer.waitForMatch(kTimeout));
 
@@ -151,8 +158,10 @@ TEST(Ros2Wire, FastDdsWritesMarkersCycloneReads) {
   EXPECT_EQ(frames[0].frameId, "depth_camera_link");
   EXPECT_EQ(frames[0].frame.time, 4.033333);
   EXPECT_EQ(frames[0].frame.trackedCount(), 2u);
-  EXPECT_EQ(frames[0].frame[HAMMER::skeleton::Joint::LeftElbow].position, HAMMER::skeleton::Vector3(0.25, 0.5, 2.0));
-  EXPECT_EQ(frames[0].frame[HAMMER::skeleton::Joint::Head].position, HAMMER::skeleton::Vector3(-0.125, 0.75, 2.5));
+  EXPECT_EQ(frames[0].frame[HAMMER::skeleton::Joint::LeftElbow].position,
+            HAMMER::skeleton::Vector3(0.25, 0.5, 2.0));
+  EXPECT_EQ(frames[0].frame[HAMMER::skeleton::Joint::Head].position,
+            HAMMER::skeleton::Vector3(-0.125, 0.75, 2.5));
 }
 
 }  // namespace
