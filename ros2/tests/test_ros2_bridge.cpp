@@ -15,6 +15,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -31,11 +32,14 @@
 
 #include "bridge_process.hpp"
 #include "fastdds_peer.hpp"
+#include "macarena/nao/nao_kinematics.hpp"
 #include "macarena/nao/nao_models.hpp"
 #include "macarena/runner.hpp"
 #include "macarena_bank.hpp"
 
+#include "Confidences_PubSubTypes.h"
 #include "Event_PubSubTypes.h"
+#include "JointTrajectory_PubSubTypes.h"
 #include "MarkerArray_PubSubTypes.h"
 #include "ParticipantEntitiesInfo_PubSubTypes.h"
 
@@ -187,6 +191,11 @@ TEST(Ros2Bridge, RecordingAsAzureKinectMarkersGivesTheFileRunsEvents) {
   ASSERT_EQ(expectedDetections, 3u);
 
   Session s(0);
+  peer::Reader<hammer_msgs::msg::dds_::Confidences_, hammer_msgs::msg::dds_::Confidences_PubSubType>
+      confidences(s.participant, "rt/hammer/confidences", {true, false, 0});
+  peer::Reader<trajectory_msgs::msg::dds_::JointTrajectory_,
+               trajectory_msgs::msg::dds_::JointTrajectory_PubSubType>
+      trajectories(s.participant, "rt/hammer/joint_trajectory", {true, false, 0});
   ASSERT_TRUE(s.markers.waitForMatch(kTimeout)) << s.bridge.log();
   ASSERT_TRUE(s.handshake()) << s.bridge.log();
 
@@ -215,6 +224,44 @@ TEST(Ros2Bridge, RecordingAsAzureKinectMarkersGivesTheFileRunsEvents) {
     EXPECT_NEAR(got[i].confidence_(), expected[i].confidence, 1e-12);
   }
   EXPECT_EQ(ofKind(got, "detection").size(), 3u);
+
+  // Every frame's confidences (the ten pose pairs and the dance model); the
+  // Nao imitating every decision.
+  const std::vector<EventMsg> decisions = ofKind(got, "decision");
+  EXPECT_TRUE(confidences.waitFor(kTimeout, [&](const auto& all) { return all.size() >= messages.size(); }));
+  EXPECT_TRUE(
+      trajectories.waitFor(kTimeout, [&](const auto& all) { return all.size() >= decisions.size(); }));
+  const auto c = confidences.snapshot();
+  EXPECT_EQ(c.size(), messages.size());
+  ASSERT_FALSE(c.empty());
+  EXPECT_EQ(c.back().pair_names_().size(), 11u);
+  EXPECT_EQ(c.back().values_().size(), 11u);
+  for (const std::string& pair : macarena::allPairNames()) {
+    const auto& names = c.back().pair_names_();
+    EXPECT_NE(std::find(names.begin(), names.end(), pair), names.end()) << pair;
+  }
+  EXPECT_EQ(c.back().body_id_(), "0");
+  const auto t = trajectories.snapshot();
+  ASSERT_EQ(t.size(), decisions.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    ASSERT_EQ(t[i].joint_names_().size(), 8u);
+    EXPECT_EQ(t[i].joint_names_()[0], "LShoulderPitch");
+    ASSERT_EQ(t[i].points_().size(), 1u);
+    const live::Event* decision = nullptr;
+    for (const live::Event& e : expected) {
+      if (e.kind == live::EventKind::Decision && std::fabs(e.time - seconds(decisions[i])) < 1e-9)
+        decision = &e;
+    }
+    ASSERT_NE(decision, nullptr);
+    macarena::Pose left = macarena::Pose::Resting, right = macarena::Pose::Resting;
+    ASSERT_TRUE(macarena::tryParsePose(decision->text[0].second, left));
+    ASSERT_TRUE(macarena::tryParsePose(decision->text[1].second, right));
+    const auto l = macarena::nao::poseJoints(macarena::Arm::Left, left);
+    const auto r = macarena::nao::poseJoints(macarena::Arm::Right, right);
+    const std::vector<double> joints = {l.shoulderPitch, l.shoulderRoll, l.elbowYaw, l.elbowRoll,
+                                        r.shoulderPitch, r.shoulderRoll, r.elbowYaw, r.elbowRoll};
+    EXPECT_EQ(t[i].points_()[0].positions_(), joints) << "decision " << i;
+  }
 
   // ros_discovery_info: a participant Fast DDS discovered, one node
   // /hammer_ros2 whose writers include the one the events came from.

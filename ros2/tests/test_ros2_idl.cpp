@@ -232,6 +232,45 @@ TEST(Ros2Idl, ModulesTypeNameAndExtensibilityAreRos2s) {
   }
 }
 
+// What colcon needs to build ros2/hammer_msgs: a format-3 package.xml in the
+// rosidl interface group, every .msg listed in rosidl_generate_interfaces,
+// and every package the fields name as a dependency on both sides.
+TEST(Ros2Idl, HammerMsgsIsARos2InterfacePackage) {
+  const fs::path root = fs::path(HAMMER_ROS2_MSG_DIR) / "hammer_msgs";
+  const std::string xml = readFile(root / "package.xml");
+  const std::string cmake = readFile(root / "CMakeLists.txt");
+  for (const std::string& needed :
+       {std::string("<package format=\"3\">"), std::string("<name>hammer_msgs</name>"),
+        std::string("<buildtool_depend>ament_cmake</buildtool_depend>"),
+        std::string("<buildtool_depend>rosidl_default_generators</buildtool_depend>"),
+        std::string("<exec_depend>rosidl_default_runtime</exec_depend>"),
+        std::string("<member_of_group>rosidl_interface_packages</member_of_group>"),
+        std::string("<build_type>ament_cmake</build_type>")}) {
+    EXPECT_NE(xml.find(needed), std::string::npos) << needed;
+  }
+  EXPECT_NE(cmake.find("project(hammer_msgs)"), std::string::npos);
+  EXPECT_NE(cmake.find("rosidl_generate_interfaces(${PROJECT_NAME}"), std::string::npos);
+  EXPECT_NE(cmake.find("ament_package()"), std::string::npos);
+  std::size_t messages = 0;
+  for (const auto& msg : fs::directory_iterator(root / "msg")) {
+    ++messages;
+    const std::string name = msg.path().filename().string();
+    EXPECT_NE(cmake.find("\"msg/" + name + "\""), std::string::npos) << name << " not generated";
+    for (const std::string& member : expectedIdl(readFile(msg.path()), "hammer_msgs").members) {
+      const auto at = member.find("::msg::dds_::");
+      if (at == std::string::npos) continue;
+      std::string pkg = member.substr(0, at);
+      pkg = pkg.substr(pkg.find_last_of("< ") == std::string::npos ? 0 : pkg.find_last_of("< ") + 1);
+      if (pkg == "hammer_msgs") continue;
+      EXPECT_NE(xml.find("<depend>" + pkg + "</depend>"), std::string::npos) << pkg;
+      EXPECT_NE(cmake.find("find_package(" + pkg + " REQUIRED)"), std::string::npos) << pkg;
+      EXPECT_NE(cmake.find("DEPENDENCIES"), std::string::npos);
+      EXPECT_NE(cmake.substr(cmake.find("DEPENDENCIES")).find(pkg), std::string::npos) << pkg;
+    }
+  }
+  EXPECT_EQ(messages, 3u);
+}
+
 TEST(Ros2Idl, TheRulesThemselves) {
   const Expected e = expectedIdl(
       "# comment\nint8 A=-1\nstring S=\"x # y\"\nbool flag\nuint8[4] raw\nstring<=8[<=3] names\n"
