@@ -35,3 +35,6 @@ fi
 if [ -x "$build/bench_live" ]; then "$build/bench_live" "${args[@]}"; fi
 # The Python module's benchmark, when the module is built (HAMMER_WITH_PYTHON).
 if [ -x "$build/bench_python" ]; then "$build/bench_python" "${args[@]}"; fi
+# The ROS 2 bridge (docs/ros2.md), when it was built: a fixed number of timed
+# intervals, the same in both modes.
+if [ -x "$build/bench_ros2" ]; then "$build/bench_ros2"; fi

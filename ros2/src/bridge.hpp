@@ -1,0 +1,183 @@
+#pragma once
+
+/** @file
+ * The ROS 2 bridge: one more live source and one more event sink.
+ *
+ *      /body_tracking_data (MarkerArray) ─┐                  ┌─> /hammer/events (Event)
+ *      or /hammer/skeleton (Skeleton) ────┼─> Bridge::source()  Bridge::sink() ─┼─> /hammer/confidences
+ *      /humans/bodies/tracked (IdsList) ──┘   (live::PushSource)  (live::EventSink)  └─> ros_discovery_info
+ *                                                                                      (+ the Nao trajectory,
+ *                                                                                       recognition.hpp)
+ *                                                  │                    ^
+ *                                                  v                    │
+ *                                           live::BodyRouter ── banks ──┘
+ *
+ * A thread of the bridge waits on the DDS readers, converts each message
+ * (markers.hpp) and pushes one frame per body into source(); the caller
+ * runs the router on it (live::run) with sink() among its sinks, so the
+ * recognisers are the live ones, not a second runtime. Input that cannot be
+ * used is reported through the source (a ParseError naming the topic, the
+ * message number and what was wrong), and the bridge goes on.
+ *
+ * The body list (hri_msgs/IdsList, ROS4HRI) gates bodies: once a list has
+ * arrived, only the bodies it names are passed on, so a body dropped from
+ * the list gets no more frames and the router retires it after its absence
+ * time; a body that reappears gets a new bank.
+ *
+ * Thread safety: start() from one thread, stop() from any; source() is read by
+ * one consumer (the router); sink() is called by the router's thread;
+ * trajectoryWriter() may publish from any thread.
+ */
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+
+#include <hammer/live/events.hpp>
+#include <hammer/live/source.hpp>
+
+#include "dds.hpp"
+#include "discovery_info.hpp"
+#include "markers.hpp"
+#include "messages.hpp"
+
+namespace HAMMER {
+namespace ros2 {
+
+/** Which message the bridge reads skeletons from. */
+enum class InputKind {
+  Markers,  ///< visualization_msgs/MarkerArray (Azure Kinect ROS driver)
+  Skeleton  ///< hammer_msgs/Skeleton
+};
+
+/** Settings of a Bridge; the defaults are what hammer-ros2 --help lists. */
+struct BridgeOptions {
+  DomainOptions domain;
+  InputKind input = InputKind::Markers;
+  std::string markersTopic = "/body_tracking_data";
+  std::string skeletonTopic = "/hammer/skeleton";
+  std::string bodiesTopic = "/humans/bodies/tracked";
+  std::string eventsTopic = "/hammer/events";
+  std::string confidencesTopic = "/hammer/confidences";
+  /** Empty: no trajectory writer. */
+  std::string trajectoryTopic = "/hammer/joint_trajectory";
+  /**
+   * QoS of the skeleton input: reliable like the Azure Kinect driver's
+   * publisher. The depth is the reader's own history (it plays no part in
+   * matching): 100 messages let the bridge ride out a stall of its thread
+   * without losing frames.
+   */
+  QosProfile inputQos = QosProfile::rosDefault(100);
+  /** QoS of every output and of the body list. */
+  QosProfile outputQos = QosProfile::rosDefault(10);
+  std::string nodeName = "hammer_ros2";
+  std::string nodeNamespace = "/";
+  /** Queue between the DDS thread and the router (live::PushSource). */
+  live::SourceOptions queue;
+};
+
+/**
+ * Publishes what the router tells on /hammer/events: decisions and
+ * detections, bodies entering and retired, input that was rejected, and
+ * notices (a frame a bank could not use, the body cap reached).
+ */
+class DdsEventSink : public live::EventSink {
+ public:
+  /** @p events and @p ids must outlive the sink. */
+  DdsEventSink(EventWriter& events, BodyIds& ids);
+  void event(const live::Event& event) override;
+  void bodyEntered(std::int64_t body, double time) override;
+  void bodyRetired(std::int64_t body, double lastSeen, double now, live::RetireReason reason) override;
+  void notice(const std::string& message) override;
+  void malformed(const ParseError& error) override;
+
+  /** Decisions (or detections) published so far; any thread. */
+  std::uint64_t published(live::EventKind kind) const;
+
+ private:
+  EventWriter& events_;
+  BodyIds& ids_;
+  std::atomic<std::uint64_t> decisions_{0};
+  std::atomic<std::uint64_t> detections_{0};
+};
+
+/** The bridge (see the file comment). */
+class Bridge {
+ public:
+  /**
+   * Joins the domain and creates every reader and writer, then publishes
+   * the node's entities on ros_discovery_info.
+   * @throws DdsError, UsageError (bad topic name)
+   */
+  explicit Bridge(const BridgeOptions& options);
+  /** stop() */
+  ~Bridge();
+  Bridge(const Bridge&) = delete;
+  Bridge& operator=(const Bridge&) = delete;
+
+  /** Starts the thread that reads the DDS topics into source(). */
+  void start();
+  /** Stops that thread and finishes source() (its queued frames are still handed out). Idempotent. */
+  void stop();
+
+  /**
+   * Waits until every matched reader has acknowledged everything written
+   * (so that the last events of a run are not lost when the process exits).
+   * @return false if some reader had not after @p timeout
+   */
+  bool flush(std::chrono::milliseconds timeout);
+
+  live::SkeletonSource& source() { return source_; }
+  live::EventSink& sink() { return sink_; }
+  /** The confidences writer; null if BridgeOptions::confidencesTopic is empty. */
+  ConfidencesWriter* confidencesWriter() { return confidences_.get(); }
+  /** The trajectory writer; null if BridgeOptions::trajectoryTopic is empty. */
+  TrajectoryWriter* trajectoryWriter() { return trajectory_.get(); }
+  BodyIds& bodyIds() { return ids_; }
+  const BridgeOptions& options() const { return options_; }
+  /** The participant's GUID (as ros_discovery_info lists it). */
+  Guid guid() const { return participant_.guid(); }
+
+  /** Decisions (or detections) published so far. */
+  std::uint64_t published(live::EventKind kind) const { return sink_.published(kind); }
+  /** Messages read so far on the skeleton input. */
+  std::uint64_t messages() const { return messages_.load(); }
+
+ private:
+  void readLoop();
+  void takeInput();
+  void takeBodies();
+  void pass(std::vector<BodyFrame>& frames, live::Clock::time_point arrival);
+
+  BridgeOptions options_;
+  Participant participant_;
+  BodyIds ids_;
+  live::PushSource source_;
+  std::unique_ptr<EventWriter> events_;
+  std::unique_ptr<ConfidencesWriter> confidences_;
+  std::unique_ptr<TrajectoryWriter> trajectory_;
+  std::unique_ptr<DiscoveryInfo> discovery_;
+  DdsEventSink sink_;
+  std::string inputTopic_;  // DDS name, for messages
+  dds_entity_t inputReader_ = 0;
+  dds_entity_t bodiesReader_ = 0;
+  Entity waitset_;
+  dds_entity_t stopCondition_ = 0;
+  std::mutex stopMutex_;
+  std::thread thread_;
+  std::atomic<std::uint64_t> messages_{0};
+  // Read and written by the DDS thread only.
+  bool haveBodyList_ = false;
+  std::set<std::string> trackedBodies_;
+  std::set<std::string> gatedBodies_;  // bodies whose frames were held back, for one notice each
+  std::uint64_t bodyLists_ = 0;
+};
+
+}  // namespace ros2
+}  // namespace HAMMER
