@@ -79,9 +79,9 @@ struct Accuracy {
 /** Everything runMacarena() measured. */
 struct MacarenaResult {
   std::string robot;
-  std::size_t frames = 0;         ///< frames read (and stepped)
-  std::size_t skippedFrames = 0;  ///< untracked frames the reader skipped
-  std::size_t decided = 0;        ///< intervals decided
+  std::size_t frames = 0;                 ///< frames read (and stepped)
+  std::size_t skippedFrames = 0;          ///< untracked frames the reader skipped
+  std::size_t decided = 0;                ///< intervals decided
   std::vector<IntervalResult> intervals;  ///< every decided interval (MacarenaOptions::keepIntervals)
   std::vector<DanceDetection> detections;
   Accuracy accuracy;
