@@ -1,10 +1,12 @@
 # ---------------------------------------------------------------- core library
 add_library(hammer
   aspect_key.cpp
+  attention.cpp
   core.cpp
   dictionary.cpp
   errors.cpp
   fork_join_pool.cpp
+  lanes.cpp
   models.cpp
   schedule.cpp
   step_runner.cpp

@@ -98,6 +98,9 @@ class CoreImpl {
                     const PairOptions& options);
   void setConfidenceFunction(const ConfidenceFunction& function);
   void setConfidenceFunction(const std::string& pair, const ConfidenceFunction& function);
+  void setAttention(const AttentionPolicy::Ptr& policy);
+  void outputs(std::vector<PairOutput>& into) const;
+  PairOutput output(const std::string& pair) const;
   void addStepObserver(const Core::StepObserver& observer);
   void setErrorHandler(const Core::ErrorHandler& handler);
 
@@ -158,6 +161,7 @@ class CoreImpl {
   std::uint64_t dropped_ = 0;
   std::uint64_t errors_ = 0;
   std::vector<double> published_;
+  std::vector<PairOutput> publishedOutputs_;  // registration order, when options_.publishOutputs
   std::vector<PendingSet> pendingSets_;
   std::exception_ptr firstError_;
 
@@ -201,6 +205,7 @@ void CoreImpl::registerPair(const InverseModel::Ptr& inverse, const ForwardModel
   registry_.add(inverse, forward, options);
   runner_.addConfidence(options_.initialConfidence);
   published_.push_back(options_.initialConfidence);
+  if (options_.publishOutputs) publishedOutputs_.emplace_back();
   // Building the schedule costs O(pairs): do it once, before the next step,
   // rather than once per registration (O(pairs^2) for a large registration).
   scheduleStale_ = true;
@@ -222,6 +227,30 @@ void CoreImpl::setConfidenceFunction(const std::string& pair, const ConfidenceFu
   waitIdle(lock);
   registry_.setConfidenceFunction(registry_.indexOf(pair), function);
   scheduleStale_ = true;
+}
+
+void CoreImpl::setAttention(const AttentionPolicy::Ptr& policy) {
+  checkNotRunner("setAttention()");
+  boost::unique_lock<boost::mutex> lock(mutex_);
+  waitIdle(lock);
+  registry_.setAttention(policy);
+  scheduleStale_ = true;
+}
+
+void CoreImpl::outputs(std::vector<PairOutput>& into) const {
+  if (!options_.publishOutputs)
+    throw UsageError(
+        "outputs(): set CoreOptions::publishOutputs to keep the pairs' outputs (or use a step observer)");
+  boost::lock_guard<boost::mutex> lock(mutex_);
+  into.assign(publishedOutputs_.begin(), publishedOutputs_.end());
+}
+
+PairOutput CoreImpl::output(const std::string& pair) const {
+  if (!options_.publishOutputs)
+    throw UsageError(
+        "output(): set CoreOptions::publishOutputs to keep the pairs' outputs (or use a step observer)");
+  boost::lock_guard<boost::mutex> lock(mutex_);
+  return publishedOutputs_[registry_.indexOf(pair)];
 }
 
 void CoreImpl::addStepObserver(const Core::StepObserver& observer) {
@@ -303,6 +332,15 @@ bool CoreImpl::runOneQueued(boost::unique_lock<boost::mutex>& lock) {
 void CoreImpl::finishStep(boost::unique_lock<boost::mutex>& lock, StepInput& step,
                           const std::vector<std::exception_ptr>& errors) {
   published_ = runner_.confidences();
+  if (options_.publishOutputs) {
+    for (std::size_t i = 0; i < publishedOutputs_.size(); ++i) {
+      const std::size_t position = schedule_.positionOf(i);
+      PairOutput& out = publishedOutputs_[i];
+      out.signals = runner_.signals(position);
+      out.prediction = runner_.prediction(position);
+      out.status = runner_.status(position);
+    }
+  }
   executing_ = false;
   for (const PendingSet& set : pendingSets_) applySet(set.pair, set.value);
   pendingSets_.clear();
@@ -315,7 +353,10 @@ void CoreImpl::finishStep(boost::unique_lock<boost::mutex>& lock, StepInput& ste
   const Core::ErrorHandler& handler = errorHandler_;
   lock.unlock();
 
-  const StepInfo info{step.index, errors.size()};
+  // The runner is idle until running_ is cleared: its outputs stay put while the observers read them.
+  const StepOutputs outputs(runner_, schedule_);
+  const std::size_t failed = errors.size() - (runner_.attentionError() ? 1 : 0);
+  const StepInfo info{step.index, failed, runner_.skipped(), &outputs};
   std::exception_ptr observerError;
   if (!errors.empty() && handler) {
     for (const std::exception_ptr& error : errors) {
@@ -465,6 +506,19 @@ std::size_t CoreImpl::pending() const {
 
 }  // namespace detail
 
+// ----------------------------------------------------------- step outputs
+
+std::size_t StepOutputs::size() const { return schedule_->size(); }
+const Signals::KPtr& StepOutputs::signals(std::size_t pair) const {
+  return runner_->signals(schedule_->positionOf(pair));
+}
+const State::KPtr& StepOutputs::prediction(std::size_t pair) const {
+  return runner_->prediction(schedule_->positionOf(pair));
+}
+PairStatus StepOutputs::status(std::size_t pair) const {
+  return runner_->status(schedule_->positionOf(pair));
+}
+
 // ---------------------------------------------------------------- facade
 
 Core::Core() : impl_(new detail::CoreImpl(CoreOptions())) {}
@@ -509,6 +563,14 @@ void Core::setConfidence(const std::string& pair, double value) { impl_->setConf
 void Core::resetConfidences() { impl_->resetConfidences(); }
 void Core::resetConfidence(const std::string& pair) { impl_->resetConfidence(pair); }
 void Core::addStepObserver(const StepObserver& observer) { impl_->addStepObserver(observer); }
+void Core::setAttention(const AttentionPolicy::Ptr& policy) { impl_->setAttention(policy); }
+std::vector<PairOutput> Core::outputs() const {
+  std::vector<PairOutput> result;
+  impl_->outputs(result);
+  return result;
+}
+void Core::outputs(std::vector<PairOutput>& into) const { impl_->outputs(into); }
+PairOutput Core::output(const std::string& pair) const { return impl_->output(pair); }
 void Core::setErrorHandler(const ErrorHandler& handler) { impl_->setErrorHandler(handler); }
 StringVector Core::pairs() const { return impl_->pairs(); }
 std::size_t Core::pairCount() const { return impl_->pairCount(); }

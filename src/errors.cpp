@@ -39,6 +39,8 @@ const char* toString(ModelError::Stage stage) {
       return "confidence function";
     case ModelError::Stage::Observer:
       return "step observer";
+    case ModelError::Stage::Attention:
+      return "attention policy";
   }
   return "unknown stage";
 }
@@ -51,8 +53,8 @@ std::string modelMessage(const std::string& pair, std::uint64_t step, ModelError
   if (pair.empty()) {
     out << toString(stage) << " failed at step " << step << ": " << message;
   } else {
-    out << "pair '" << pair << "' failed at step " << step << " in its " << toString(stage)
-        << ": " << message;
+    out << "pair '" << pair << "' failed at step " << step << " in its " << toString(stage) << ": "
+        << message;
   }
   return out.str();
 }
@@ -69,8 +71,8 @@ std::string locationMessage(const std::string& file, std::size_t line, std::size
 
 }  // namespace
 
-ModelError::ModelError(const std::string& pair, std::uint64_t step, Stage stage,
-                       const std::string& message, std::exception_ptr original)
+ModelError::ModelError(const std::string& pair, std::uint64_t step, Stage stage, const std::string& message,
+                       std::exception_ptr original)
     : Error(modelMessage(pair, step, stage, message)),
       pair_(pair),
       step_(step),
@@ -78,10 +80,8 @@ ModelError::ModelError(const std::string& pair, std::uint64_t step, Stage stage,
       message_(message),
       original_(std::move(original)) {}
 
-PredictionError::PredictionError(const std::string& pair, std::uint64_t step,
-                                 const std::string& aspect)
-    : ModelError(pair, step, Stage::Prediction,
-                 "the prediction lacks subscribed aspect '" + aspect + "'"),
+PredictionError::PredictionError(const std::string& pair, std::uint64_t step, const std::string& aspect)
+    : ModelError(pair, step, Stage::Prediction, "the prediction lacks subscribed aspect '" + aspect + "'"),
       aspect_(aspect) {}
 
 namespace {
@@ -92,8 +92,7 @@ std::string nonFiniteMessage(double delta) {
 }
 }  // namespace
 
-NonFiniteConfidenceError::NonFiniteConfidenceError(const std::string& pair, std::uint64_t step,
-                                                   double delta)
+NonFiniteConfidenceError::NonFiniteConfidenceError(const std::string& pair, std::uint64_t step, double delta)
     : ModelError(pair, step, Stage::Confidence, nonFiniteMessage(delta)), delta_(delta) {}
 
 ParseError::ParseError(const std::string& file, std::size_t line, std::size_t column,

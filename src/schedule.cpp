@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <boost/make_shared.hpp>
+#include <cmath>
 
 #include <hammer/aspect_key.hpp>
 #include <hammer/errors.hpp>
@@ -24,6 +25,17 @@ std::size_t Registry::add(const InverseModel::Ptr& inverse, const ForwardModel::
   spec.inverse = inverse;
   spec.forward = forward;
   if (options.confidence) spec.confidence = boost::make_shared<const ConfidenceFunction>(options.confidence);
+  std::vector<std::string> claimed;
+  for (const ResourceClaim& claim : options.resources) {
+    if (claim.name.empty()) throw RegistrationError(name, "a resource claim has an empty name");
+    if (!(claim.amount > 0) || !std::isfinite(claim.amount))
+      throw RegistrationError(name,
+                              "the amount of resource '" + claim.name + "' must be positive and finite");
+    if (std::find(claimed.begin(), claimed.end(), claim.name) != claimed.end())
+      throw RegistrationError(name, "resource '" + claim.name + "' is claimed twice");
+    claimed.push_back(claim.name);
+  }
+  spec.blocking = options.blocking;
   for (const std::string& aspect : inverse->subscriptions())
     spec.subscriptions.push_back(AspectKey(aspect).id());
   for (const std::string& dependency : inverse->dependencies()) {
@@ -38,6 +50,12 @@ std::size_t Registry::add(const InverseModel::Ptr& inverse, const ForwardModel::
   if (!options.exclusionGroup.empty()) {
     auto it = groups_.emplace(options.exclusionGroup, static_cast<int>(groups_.size())).first;
     spec.group = it->second;
+  }
+  for (const ResourceClaim& claim : options.resources) {
+    auto it = resourceIndex_.emplace(claim.name, resourceNames_.size()).first;
+    if (it->second == resourceNames_.size()) resourceNames_.push_back(claim.name);
+    spec.resources.push_back(it->second);
+    spec.amounts.push_back(claim.amount);
   }
   spec.index = pairs_.size();
   levels_ = std::max(levels_, spec.level + 1);
@@ -110,16 +128,41 @@ Schedule::Schedule(const Registry& registry) : id_(nextScheduleId()) {
         units[it->second].push_back(i);
       }
     }
-    for (const std::vector<std::size_t>& members : units) {
-      const std::size_t begin = pairs_.size();
-      for (std::size_t i : members) {
-        positions_[i] = pairs_.size();
-        pairs_.push_back(registry.pair(i));
-        PairSpec& placed = pairs_.back();
-        if (!placed.confidence) placed.confidence = registry.coreWideConfidence();
+    // A unit with a blocking member is blocking; those go last (two passes).
+    const auto isBlocking = [&registry](const std::vector<std::size_t>& members) {
+      for (std::size_t i : members)
+        if (registry.pair(i).blocking) return true;
+      return false;
+    };
+    for (int pass = 0; pass < 2; ++pass) {
+      for (const std::vector<std::size_t>& members : units) {
+        if (isBlocking(members) != (pass == 1)) continue;
+        const std::size_t begin = pairs_.size();
+        for (std::size_t i : members) {
+          positions_[i] = pairs_.size();
+          pairs_.push_back(registry.pair(i));
+          PairSpec& placed = pairs_.back();
+          if (!placed.confidence) placed.confidence = registry.coreWideConfidence();
+        }
+        if (pass == 0) {
+          levels_[l].units.push_back(Unit{begin, pairs_.size()});
+          levels_[l].pairs += members.size();
+        } else {
+          levels_[l].blocking.push_back(Unit{begin, pairs_.size()});
+        }
       }
-      levels_[l].units.push_back(Unit{begin, pairs_.size()});
-      levels_[l].pairs += members.size();
+    }
+    lanes_ = std::max(lanes_, levels_[l].blocking.size());
+  }
+  attention_ = registry.attention();
+  if (!attention_) return;
+  resources_.resize(registry.resourceNames().size());
+  for (std::size_t r = 0; r < resources_.size(); ++r) resources_[r].name = registry.resourceNames()[r];
+  for (std::size_t i = 0; i < count; ++i) {
+    const PairSpec& pair = registry.pair(i);
+    for (std::size_t c = 0; c < pair.resources.size(); ++c) {
+      resources_[pair.resources[c]].requesters.push_back(i);
+      resources_[pair.resources[c]].amounts.push_back(pair.amounts[c]);
     }
   }
 }

@@ -15,6 +15,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include <hammer/attention.hpp>
 #include <hammer/confidence.hpp>
 #include <hammer/core.hpp>
 #include <hammer/forward_model.hpp>
@@ -41,6 +42,9 @@ struct PairSpec {
   std::size_t index = 0;                     // registration order
   std::size_t level = 0;                     // 0 without dependencies, else 1 + the deepest dependency's
   int group = -1;                            // exclusion group, -1 for none
+  std::vector<std::size_t> resources;        // indices into Registry::resourceNames()
+  std::vector<double> amounts;               // of each resource, same order
+  bool blocking = false;                     // PairOptions::blocking
 };
 
 /**
@@ -73,6 +77,10 @@ class Registry {
   std::size_t levels() const { return levels_; }
   /** The first pair, in registration order, with no confidence function; empty if none. */
   const std::string& unconfiguredPair() const { return unconfigured_; }
+  /** Every resource some pair claims, in order of first claim. */
+  const std::vector<std::string>& resourceNames() const { return resourceNames_; }
+  void setAttention(const AttentionPolicy::Ptr& policy) { attention_ = policy; }
+  const AttentionPolicy::Ptr& attention() const { return attention_; }
 
  private:
   void refreshUnconfigured();
@@ -83,6 +91,9 @@ class Registry {
   SharedConfidenceFunction confidence_;
   std::size_t levels_ = 0;
   std::string unconfigured_;
+  std::vector<std::string> resourceNames_;
+  std::unordered_map<std::string, std::size_t> resourceIndex_;
+  AttentionPolicy::Ptr attention_;
 };
 
 /** A run of pairs that execute one after the other on one thread (one exclusion group). */
@@ -91,10 +102,23 @@ struct Unit {
   std::size_t end;  // positions in the Schedule
 };
 
-/** One level of the hierarchy: one fork-join over its units. */
+/**
+ * One level of the hierarchy: one fork-join over its units, while its
+ * blocking units (PairOptions::blocking) run on lanes of their own. The
+ * blocking units sit after the others in the Schedule, so that the units of
+ * the fork-join stay contiguous.
+ */
 struct LevelPlan {
   std::vector<Unit> units;
-  std::size_t pairs = 0;
+  std::size_t pairs = 0;  // in units (the blocking ones are not counted)
+  std::vector<Unit> blocking;
+};
+
+/** The pairs that claim one resource. */
+struct ResourcePlan {
+  std::string name;
+  std::vector<std::size_t> requesters;  // registration indices, in registration order
+  std::vector<double> amounts;          // ResourceClaim::amount of each
 };
 
 /**
@@ -121,12 +145,21 @@ class Schedule {
   /** Position (run order) of the pair registered @p index-th. */
   std::size_t positionOf(std::size_t index) const { return positions_[index]; }
   const std::vector<LevelPlan>& levels() const { return levels_; }
+  /** Resources that some pair claims; empty when no policy is set (attention off). */
+  const std::vector<ResourcePlan>& resources() const { return resources_; }
+  /** The attention policy, null when attention is off. */
+  const AttentionPolicy::Ptr& attention() const { return attention_; }
+  /** Lanes a level needs at most (its blocking units). */
+  std::size_t lanes() const { return lanes_; }
 
  private:
   std::uint64_t id_ = 0;
   std::vector<PairSpec> pairs_;         // run order
   std::vector<std::size_t> positions_;  // registration index -> position in pairs_
   std::vector<LevelPlan> levels_;
+  std::vector<ResourcePlan> resources_;
+  AttentionPolicy::Ptr attention_;
+  std::size_t lanes_ = 0;
 };
 
 }  // namespace detail

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include <hammer/aspect_key.hpp>
@@ -37,15 +38,86 @@ void StepRunner::setConfidences(double value) { std::fill(confidences_.begin(), 
 const std::vector<std::exception_ptr>& StepRunner::run(const Schedule& schedule, const StepInput& step) {
   if (schedule.id() != adopted_) adopt(schedule);
   errors_.clear();
+  // Attention is decided once, before any pair runs, from the confidences
+  // as of the last step: the choice does not depend on thread timing.
+  if (attending_ || schedule.attention()) {
+    attend(schedule, step);
+    if (attentionError_) errors_.push_back(attentionError_);
+  }
   for (std::size_t level = 0; level < schedule.levels().size(); ++level) runLevel(schedule, level, step);
   collect(schedule);
+  skipped_ = skippedCount_.exchange(0, std::memory_order_relaxed);
   return errors_;
+}
+
+// -------------------------------------------------------------- attention
+
+// Marks the pairs that run this step. Every request is ranked by saliency,
+// then by how long the pair has been idle (so that equally salient pairs
+// take turns), then by registration order; the policy chooses among them.
+void StepRunner::attend(const Schedule& schedule, const StepInput& step) {
+  for (PairRun& run : runs_) run.attended = true;
+  attending_ = false;
+  attentionError_ = std::exception_ptr();
+  const AttentionPolicy::Ptr& policy = schedule.attention();
+  if (!policy) return;
+  try {
+    for (const ResourcePlan& resource : schedule.resources()) {
+      const std::size_t count = resource.requesters.size();
+      if (count == 0) continue;
+      requests_.clear();
+      for (std::size_t r = 0; r < count; ++r) {
+        const std::size_t pair = resource.requesters[r];
+        AttentionRequest request;
+        request.pair = pair;
+        request.confidence = confidences_[pair];
+        request.evaluations = evaluations_[pair];
+        request.neverRan = lastRun_[pair] == 0;
+        request.idleSteps = step.index - (request.neverRan ? 0 : lastRun_[pair] - 1);
+        request.amount = resource.amounts[r];
+        request.saliency = policy->saliency(request);
+        if (std::isnan(request.saliency)) request.saliency = -std::numeric_limits<double>::infinity();
+        requests_.push_back(request);
+      }
+      std::sort(requests_.begin(), requests_.end(), [](const AttentionRequest& a, const AttentionRequest& b) {
+        if (a.saliency != b.saliency) return a.saliency > b.saliency;
+        if (a.idleSteps != b.idleSteps) return a.idleSteps > b.idleSteps;
+        return a.pair < b.pair;
+      });
+      std::fill(granted_.get(), granted_.get() + count, false);
+      policy->grant(resource.name, requests_.data(), count, granted_.get());
+      for (std::size_t r = 0; r < count; ++r) {
+        if (granted_[r]) continue;
+        runs_[schedule.positionOf(requests_[r].pair)].attended = false;
+        attending_ = true;
+      }
+    }
+  } catch (const std::exception& error) {
+    for (PairRun& run : runs_) run.attended = true;
+    attending_ = false;
+    attentionError_ = std::make_exception_ptr(
+        ModelError("", step.index, ModelError::Stage::Attention, error.what(), std::current_exception()));
+  } catch (...) {
+    for (PairRun& run : runs_) run.attended = true;
+    attending_ = false;
+    attentionError_ = std::make_exception_ptr(ModelError("", step.index, ModelError::Stage::Attention,
+                                                         "unknown exception", std::current_exception()));
+  }
 }
 
 // One pair's step: bind -> evaluate -> predict. Whatever it throws stays
 // here: the pair keeps its confidence (evaluate() commits only a checked
 // sum) and holds no prediction for the next step.
 void StepRunner::runPair(const PairSpec& pair, PairRun& run, const StepInput& step) {
+  if (!run.attended) {
+    // Not attended: confidence and pending prediction stay as they are.
+    run.signals.reset();
+    run.status = PairStatus::Skipped;
+    skippedCount_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  lastRun_[pair.index] = step.index + 1;
+  run.status = PairStatus::Ran;
   ModelError::Stage stage = ModelError::Stage::Input;
   try {
     bind(pair, run, step);
@@ -66,7 +138,11 @@ void StepRunner::runPair(const PairSpec& pair, PairRun& run, const StepInput& st
     run.error = std::make_exception_ptr(
         ModelError(pair.name, step.index, stage, "unknown exception", std::current_exception()));
   }
-  if (run.error) failures_.fetch_add(1, std::memory_order_relaxed);
+  if (run.error) {
+    run.signals.reset();
+    run.status = PairStatus::Failed;
+    failures_.fetch_add(1, std::memory_order_relaxed);
+  }
   // Views a model kept now share ownership of the State they show.
   if (run.current.held()) run.current.edit().pin(step.current);
   if (step.target && run.target.held()) run.target.edit().pin(step.target);
@@ -96,6 +172,7 @@ inline void StepRunner::evaluate(const PairSpec& pair, PairRun& run, const StepI
   if (!std::isfinite(delta) || (!std::isfinite(sum) && std::isfinite(before)))
     throw NonFiniteConfidenceError(pair.name, step.index, delta);
   confidence = sum;
+  ++evaluations_[pair.index];
 }
 
 // 2. Signals = inverse(view_t, target, dependencies); prediction_t+1 = forward(Signals).
@@ -112,9 +189,12 @@ inline void StepRunner::predict(const PairSpec& pair, PairRun& run, const StepIn
     target = &run.target.shared();
   }
   stage = ModelError::Stage::Inverse;
-  const Signals::KPtr signals = pair.inverse->compute(run.current.shared(), *target, run.dependencies);
+  // Last step's Signals are let go first, so that a model recycling its
+  // Signals buffer finds it free; this step's stay for the step's outputs.
+  run.signals.reset();
+  run.signals = pair.inverse->compute(run.current.shared(), *target, run.dependencies);
   stage = ModelError::Stage::Forward;
-  State::KPtr prediction = pair.forward->compute(signals);
+  State::KPtr prediction = pair.forward->compute(run.signals);
   stage = ModelError::Stage::Prediction;
   for (std::uint32_t id : pair.subscriptions)
     if (prediction->position(id) < 0) throw PredictionError(pair.name, step.index, aspectName(id));
@@ -135,7 +215,27 @@ void StepRunner::collect(const Schedule& schedule) {
 
 // ------------------------------------------------------- levels and chunks
 
+// A blocking unit on its lane (see Lanes): the pairs of one unit in order.
+void StepRunner::runLane(void* context, std::size_t lane) {
+  const Batch& batch = *static_cast<const Batch*>(context);
+  batch.runner->runUnits(*batch.schedule, batch.units + lane, 1, *batch.step);
+}
+
 void StepRunner::runLevel(const Schedule& schedule, std::size_t levelIndex, const StepInput& step) {
+  const LevelPlan& level = schedule.levels()[levelIndex];
+  if (!level.blocking.empty()) {
+    // The blocking units start on their lanes first, then the others run
+    // as usual on the pool; the level ends when both are done.
+    Batch lanes{this, &schedule, &step, level.blocking.data(), level.blocking.size(), level.blocking.size()};
+    lanes_.start(level.blocking.size(), &StepRunner::runLane, &lanes);
+    runPooled(schedule, levelIndex, step);
+    lanes_.join();
+    return;
+  }
+  runPooled(schedule, levelIndex, step);
+}
+
+void StepRunner::runPooled(const Schedule& schedule, std::size_t levelIndex, const StepInput& step) {
   const LevelPlan& level = schedule.levels()[levelIndex];
   if (level.units.empty()) return;
   double& cost = levelCost_[levelIndex];
@@ -223,6 +323,12 @@ void StepRunner::adopt(const Schedule& schedule) {
   }
   runs_.swap(runs);
   levelCost_.resize(schedule.levels().size(), 0.0);
+  lanes_.reserve(schedule.lanes());
+  std::size_t largest = 0;
+  for (const ResourcePlan& resource : schedule.resources())
+    largest = std::max(largest, resource.requesters.size());
+  requests_.reserve(largest);
+  granted_.reset(new bool[largest == 0 ? 1 : largest]);
   adopted_ = schedule.id();
 }
 

@@ -11,12 +11,14 @@
 #include <cstddef>
 #include <cstdint>
 #include <exception>
+#include <memory>
 #include <vector>
 
 #include <hammer/confidence.hpp>
 #include <hammer/state.hpp>
 
 #include "fork_join_pool.hpp"
+#include "lanes.hpp"
 #include "schedule.hpp"
 
 namespace HAMMER {
@@ -89,9 +91,25 @@ class StepRunner {
   /** Confidences in registration order. */
   const std::vector<double>& confidences() const { return confidences_; }
   /** A newly registered pair's confidence. */
-  void addConfidence(double value) { confidences_.push_back(value); }
-  void setConfidence(std::size_t pair, double value) { confidences_[pair] = value; }
+  void addConfidence(double value) {
+    confidences_.push_back(value);
+    evaluations_.push_back(0);
+    lastRun_.push_back(0);
+  }
+  void setConfidence(std::size_t pair, double value) {
+    confidences_[pair] = value;
+    evaluations_[pair] = 0;
+  }
   void setConfidences(double value);
+
+  /** Pairs that attention skipped in the last step. */
+  std::size_t skipped() const { return skipped_; }
+  /** Outputs of the pair at @p position (run order) of the last step; between steps only. */
+  const Signals::KPtr& signals(std::size_t position) const { return runs_[position].signals; }
+  const State::KPtr& prediction(std::size_t position) const { return runs_[position].prediction; }
+  PairStatus status(std::size_t position) const { return runs_[position].status; }
+  /** The attention policy's error of the last step, if any. */
+  const std::exception_ptr& attentionError() const { return attentionError_; }
 
  private:
   /** What a pair carries from one step to the next. */
@@ -104,6 +122,9 @@ class StepRunner {
     ConfidenceMap dependencies;             // handed to the inverse model; only the values change
     std::vector<double*> dependencyValues;  // into dependencies, same order as PairSpec::dependencies
     std::exception_ptr error;               // this step's failure, if any
+    Signals::KPtr signals;                  // this step's, kept for the step's outputs
+    PairStatus status = PairStatus::NotRun;
+    bool attended = true;  // attention grants it every resource this step
   };
   /** One level's batch, carried across the pool to runChunk(). */
   struct Batch {
@@ -116,7 +137,10 @@ class StepRunner {
   };
 
   void adopt(const Schedule& schedule);
+  void attend(const Schedule& schedule, const StepInput& step);
+  static void runLane(void* batch, std::size_t lane);
   void runLevel(const Schedule& schedule, std::size_t level, const StepInput& step);
+  void runPooled(const Schedule& schedule, std::size_t level, const StepInput& step);
   static void runChunk(void* batch, std::size_t chunk);
   void runUnits(const Schedule& schedule, const Unit* units, std::size_t count, const StepInput& step);
   void runPair(const PairSpec& pair, PairRun& run, const StepInput& step);
@@ -138,6 +162,18 @@ class StepRunner {
   std::atomic<std::size_t> failures_{0};  // pairs that failed in this step
   std::vector<std::exception_ptr> errors_;
   ForkJoinPool pool_;
+  Lanes lanes_;  // for the blocking units, started when a schedule has some
+
+  // Attention (attend()): per pair in registration order, and scratch space
+  // sized at adoption so that a step allocates nothing.
+  std::vector<std::uint64_t> evaluations_;  // evaluations since the confidence was last set
+  std::vector<std::uint64_t> lastRun_;      // 1 + index of the step the pair last ran in, 0 never
+  std::vector<AttentionRequest> requests_;
+  std::unique_ptr<bool[]> granted_;  // for the policy, one per request of the largest resource
+  bool attending_ = false;           // some run has attended == false
+  std::atomic<std::size_t> skippedCount_{0};
+  std::size_t skipped_ = 0;
+  std::exception_ptr attentionError_;
 };
 
 }  // namespace detail

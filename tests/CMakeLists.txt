@@ -31,6 +31,7 @@ hammer_add_test(test_core_queue SOURCES test_core_queue.cpp LIBS hammer LABELS "
 hammer_add_test(test_paper_figure3 SOURCES test_paper_figure3.cpp LIBS hammer LABELS core)
 hammer_add_test(test_core_allocations SOURCES test_core_allocations.cpp LIBS hammer LABELS core)
 hammer_add_test(test_fork_join_pool SOURCES test_fork_join_pool.cpp LIBS hammer LABELS "core;concurrency")
+hammer_add_test(test_core_attention SOURCES test_core_attention.cpp LIBS hammer LABELS "core;concurrency")
 
 # -------------------------------------------------------------- skeleton
 hammer_add_test(test_skeleton SOURCES test_skeleton.cpp LIBS hammer_skeleton LABELS skeleton)

@@ -40,7 +40,8 @@ TEST_P(CoreThreads, ConfidencesMatchSequentialReference) {
   const std::vector<double> expected = tinyReference(specs, 200);
   const ConfidenceMap actual = core->confidences();
   ASSERT_EQ(actual.size(), specs.size());
-  for (std::size_t k = 0; k < specs.size(); ++k) EXPECT_EQ(actual.at(specs[k].name), expected[k]) << specs[k].name;
+  for (std::size_t k = 0; k < specs.size(); ++k)
+    EXPECT_EQ(actual.at(specs[k].name), expected[k]) << specs[k].name;
   EXPECT_EQ(core->completedSteps(), 200u);
 }
 
@@ -211,9 +212,14 @@ TEST_P(CoreThreads, UsageErrors) {
   EXPECT_THROW(Core::make(CoreOptions{1, 0}), UsageError);
 }
 
+namespace {
+double fiveConfidence(const std::string&, const State&, const State&) { return 5.0; }
+}  // namespace
+
 TEST_P(CoreThreads, PerPairConfidenceFunctionOverrides) {
   Core::Ptr core = makeCore();
-  const PairOptions options{"", ConfidenceFunction([](const std::string&, const State&, const State&) { return 5.0; })};
+  PairOptions options;
+  options.confidence = &fiveConfidence;
   registerTinyPair(*core, tinySpec(0), options);
   registerTinyPair(*core, tinySpec(1));
   core->setConfidenceFunction([](const std::string&, const State&, const State&) { return 1.0; });
@@ -245,11 +251,12 @@ TEST_P(CoreThreads, ExclusionGroupsNeverOverlap) {
                                    }
                                    return Signals::make();
                                  }),
-        SimpleForwardModel::make("f", [](const Signals::KPtr&) {
-          State::Ptr p = State::make();
-          p->put<double>("a0", 0.0);
-          return p;
-        }),
+        SimpleForwardModel::make("f",
+                                 [](const Signals::KPtr&) {
+                                   State::Ptr p = State::make();
+                                   p->put<double>("a0", 0.0);
+                                   return p;
+                                 }),
         options);
   }
   core->setConfidenceFunction(absoluteErrorConfidence);

@@ -11,7 +11,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
+#include <hammer/attention.hpp>
 #include <hammer/confidence.hpp>
 #include <hammer/errors.hpp>
 #include <hammer/forward_model.hpp>
@@ -22,7 +24,9 @@ namespace HAMMER {
 
 namespace detail {
 class CoreImpl;
-}
+class StepRunner;
+class Schedule;
+}  // namespace detail
 
 /** What update() does when the queue of pending steps is full. */
 enum class OverflowPolicy {
@@ -49,6 +53,15 @@ struct CoreOptions {
   std::chrono::nanoseconds inlineThreshold = std::chrono::microseconds(30);
   /** Confidence of every pair after registration and after a reset. */
   double initialConfidence = 0.0;
+  /**
+   * Keep a snapshot of every pair's Signals and prediction after each step
+   * for outputs() and output(). Off by default: the snapshot holds one more
+   * reference to each prediction until the next step, so a forward model
+   * that recycles its prediction buffer (recycledState()) allocates a new
+   * one every step. Step observers see the outputs without it
+   * (StepInfo::outputs).
+   */
+  bool publishOutputs = false;
 };
 
 /** Extra settings of one pair. */
@@ -61,12 +74,62 @@ struct PairOptions {
   std::string exclusionGroup;
   /** Overrides the Core-wide confidence function for this pair. */
   ConfidenceFunction confidence;
+  /**
+   * Resources the pair needs to run (attention.hpp), e.g.
+   * {"icub.left_arm", {"cpu", 2e4}}. Without an attention policy
+   * (Core::setAttention) they are only recorded.
+   */
+  std::vector<ResourceClaim> resources;
+  /**
+   * The pair's models block for long (a forward model that waits on a
+   * robot for seconds). A blocking pair, or the exclusion group it belongs
+   * to, runs on a lane thread of its own, beside the Core's threads, so
+   * that it never holds a thread that other pairs of its level need. See
+   * docs/threading.md.
+   */
+  bool blocking = false;
+};
+
+/** What a pair did in a step. */
+enum class PairStatus {
+  NotRun,   ///< no step has run since the pair was registered
+  Ran,      ///< its models ran: signals and prediction are this step's
+  Skipped,  ///< attention did not give it a resource: no signals, it keeps its pending prediction
+  Failed    ///< a model or its confidence function threw: no signals, no prediction
+};
+
+/** One pair's output of a step: the objects the Core holds (shared, never copied). */
+struct PairOutput {
+  Signals::KPtr signals;   ///< what the inverse model returned (null unless Ran)
+  State::KPtr prediction;  ///< the prediction it holds for the next step (null if none)
+  PairStatus status = PairStatus::NotRun;
+};
+
+/**
+ * Every pair's output of the step just completed, as a step observer sees
+ * it: a view of what the Core holds, valid only during the observer call.
+ * Indices are registration indices (Core::pairs() order).
+ */
+class StepOutputs {
+ public:
+  StepOutputs(const detail::StepRunner& runner, const detail::Schedule& schedule)
+      : runner_(&runner), schedule_(&schedule) {}
+  std::size_t size() const;
+  const Signals::KPtr& signals(std::size_t pair) const;
+  const State::KPtr& prediction(std::size_t pair) const;
+  PairStatus status(std::size_t pair) const;
+
+ private:
+  const detail::StepRunner* runner_;
+  const detail::Schedule* schedule_;
 };
 
 /** Told to step observers after each completed step. */
 struct StepInfo {
-  std::uint64_t step;        ///< index of the step (see ModelError::step)
-  std::size_t failedPairs;   ///< pairs that reported an error in this step
+  std::uint64_t step;          ///< index of the step (see ModelError::step)
+  std::size_t failedPairs;     ///< pairs that reported an error in this step
+  std::size_t skippedPairs;    ///< pairs that attention did not run in this step
+  const StepOutputs* outputs;  ///< every pair's Signals and prediction; valid during the call
 };
 
 /**
@@ -87,12 +150,13 @@ struct StepInfo {
  * wait() or step(). The Core stays usable.
  *
  * Thread safety: update(), wait(), step(), confidences(), confidence(),
+ * outputs(), output(),
  * setConfidence(), resetConfidences(), resetConfidence(), droppedSteps(),
  * completedSteps() and pending() may be called concurrently from any number
  * of threads (e.g. a sensor thread calling update() while the application
  * reads confidences()). Setters take effect between steps: after the step
  * running when they are called and before any step queued after it.
- * registerPair(), setConfidenceFunction(), addStepObserver() and
+ * registerPair(), setConfidenceFunction(), setAttention(), addStepObserver() and
  * setErrorHandler() wait until every queued step is done, then change the
  * Core; they must not be called from a model, a confidence function or an
  * observer (UsageError). Models, confidence functions and observers run on
@@ -156,6 +220,22 @@ class Core {
   void resetConfidences();
   /** @throws UsageError if @p pair is not registered */
   void resetConfidence(const std::string& pair);
+
+  /**
+   * Every pair's output (registration order) as of the last completed step.
+   * @throws UsageError unless CoreOptions::publishOutputs
+   */
+  std::vector<PairOutput> outputs() const;
+  /** As outputs(), into @p into (no allocation once it has the capacity). */
+  void outputs(std::vector<PairOutput>& into) const;
+  /** @throws UsageError if @p pair is not registered or outputs are not published */
+  PairOutput output(const std::string& pair) const;
+
+  /**
+   * Turns attention on with @p policy (null: off, every pair runs each
+   * step). Takes effect from the next step; waits like registerPair().
+   */
+  void setAttention(const AttentionPolicy::Ptr& policy);
 
   /** Calls @p observer on a Core thread after each step completes, in step order. */
   void addStepObserver(const StepObserver& observer);

@@ -71,8 +71,7 @@ class MissingAspectError : public AspectError {
 class AspectTypeError : public AspectError {
  public:
   /** Types are given demangled, e.g. "double" and "std::vector<int>". */
-  AspectTypeError(const std::string& aspect, const std::string& storedType,
-                  const std::string& requestedType);
+  AspectTypeError(const std::string& aspect, const std::string& storedType, const std::string& requestedType);
   const std::string& storedType() const { return storedType_; }
   const std::string& requestedType() const { return requestedType_; }
 
@@ -85,12 +84,12 @@ class AspectTypeError : public AspectError {
 class ModelError : public Error {
  public:
   /** Where in the step the failure happened. */
-  enum class Stage { Input, Inverse, Forward, Prediction, Confidence, Observer };
+  enum class Stage { Input, Inverse, Forward, Prediction, Confidence, Observer, Attention };
 
   ModelError(const std::string& pair, std::uint64_t step, Stage stage, const std::string& message,
              std::exception_ptr original = std::exception_ptr());
 
-  /** Name of the failing pair (empty for an observer). */
+  /** Name of the failing pair (empty for an observer or an attention policy). */
   const std::string& pair() const { return pair_; }
   /** Index of the step (the number of update() calls before the one that queued it). */
   std::uint64_t step() const { return step_; }
@@ -137,8 +136,7 @@ class NonFiniteConfidenceError : public ModelError {
 /** Malformed input file: names file, line and column (both 1-based; 0 when unknown). */
 class ParseError : public Error {
  public:
-  ParseError(const std::string& file, std::size_t line, std::size_t column,
-             const std::string& message);
+  ParseError(const std::string& file, std::size_t line, std::size_t column, const std::string& message);
   const std::string& file() const { return file_; }
   std::size_t line() const { return line_; }
   std::size_t column() const { return column_; }
