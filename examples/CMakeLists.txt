@@ -29,12 +29,11 @@ target_link_libraries(hammer_macarena_human PUBLIC hammer_macarena PRIVATE hamme
 add_executable(hammer_generate_recording macarena/generate_recording.cpp)
 target_link_libraries(hammer_generate_recording PRIVATE hammer_macarena_human hammer_build_flags)
 
-# The iCub: instructions, Interpreter with a simulated arm backend, the shared forward model.
+# The iCub: pose instructions and the forward model the ten pairs share, over hammer::icub.
 add_library(hammer_macarena_icub STATIC
   macarena/icub/icub_kinematics.cpp
-  macarena/icub/icub_models.cpp
-  macarena/icub/interpreter.cpp)
-target_link_libraries(hammer_macarena_icub PUBLIC hammer_macarena PRIVATE hammer_build_flags)
+  macarena/icub/icub_models.cpp)
+target_link_libraries(hammer_macarena_icub PUBLIC hammer_macarena hammer_icub PRIVATE hammer_build_flags)
 add_executable(hammer_icub_macarena icub_macarena.cpp)
 target_link_libraries(hammer_icub_macarena PRIVATE hammer_macarena_icub hammer_build_flags)
 install(TARGETS hammer_icub_macarena RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

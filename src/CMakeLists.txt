@@ -39,3 +39,6 @@ target_include_directories(hammer_skeleton PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hammer_skeleton PUBLIC hammer PRIVATE $<BUILD_INTERFACE:hammer_build_flags>)
 
+
+# The iCub library (hammer::icub).
+add_subdirectory(icub)

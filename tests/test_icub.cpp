@@ -19,6 +19,7 @@
 using namespace HAMMER;
 using namespace HAMMER::macarena;
 using namespace HAMMER::macarena::icub;
+using namespace HAMMER::icub;
 using skeleton::Vector3;
 
 namespace {
@@ -30,8 +31,8 @@ SimulatedArm::Ptr makeArm(const JointVector& initial = JointVector{{0, 0.2, 0, 0
 }
 
 // Runs a position move to the end, sampling the encoders every @p dt.
-std::vector<EncoderReading> sampleMove(SimulatedArm& arm, const JointVector& target,
-                                       double duration, double dt = 0.005) {
+std::vector<EncoderReading> sampleMove(SimulatedArm& arm, const JointVector& target, double duration,
+                                       double dt = 0.005) {
   std::vector<EncoderReading> r;
   arm.positionMove(target, duration);
   r.push_back(arm.encoders());
@@ -63,7 +64,8 @@ TEST(IcubKinematics, LimitsAreTheDocumentedOnes) {
   EXPECT_TRUE(l.contains(c));
   EXPECT_FALSE(l.contains({{0, -0.1, 0, 0.5}}));
   EXPECT_STREQ(armJointName(3), "elbow");
-  EXPECT_THROW(armJointName(4), UsageError);
+  EXPECT_STREQ(armJointName(6), "wrist_yaw");
+  EXPECT_THROW(armJointName(7), UsageError);
 }
 
 TEST(IcubKinematics, ZeroJointsHangTheArmAndLinkLengthsAreTheDhOnes) {
@@ -71,7 +73,7 @@ TEST(IcubKinematics, ZeroJointsHangTheArmAndLinkLengthsAreTheDhOnes) {
     const ArmPoints p = forwardKinematics(arm, {{0, 0, 0, 0}});
     const double side = arm == Arm::Left ? 1 : -1;
     EXPECT_NEAR(p.shoulder.y, side * 0.1101, 1e-3);  // 107.74 mm out, plus the torso offset
-    EXPECT_LT(p.elbow.z, p.shoulder.z - 0.14);      // hanging
+    EXPECT_LT(p.elbow.z, p.shoulder.z - 0.14);       // hanging
     EXPECT_LT(p.wrist.z, p.elbow.z - 0.13);
     for (const JointVector& q : {JointVector{{0, 0, 0, 0}}, JointVector{{-1.2, 0.8, 0.5, 1.5}},
                                  JointVector{{-0.3, 2.5, -0.4, 0.2}}}) {
@@ -123,11 +125,14 @@ TEST(IcubKinematics, PoseJointsAreWithinLimitsAndReproduceTheReferenceAngles) {
         const std::array<double, 3> ref = armAngles(referenceAngles(other, other), arm);
         double s = 0;
         for (int i = 0; i < 3; ++i) {
-          s += 1 + MacarenaConfidence::reward(MacarenaConfidence::angleError(ref[i], got[i]),
-                                              i == 2 ? conf.options().elbowThreshold
-                                                     : conf.options().otherThreshold);
+          s += 1 + MacarenaConfidence::reward(
+                       MacarenaConfidence::angleError(ref[i], got[i]),
+                       i == 2 ? conf.options().elbowThreshold : conf.options().otherThreshold);
         }
-        if (other == pose) own = s; else best = std::max(best, s);
+        if (other == pose)
+          own = s;
+        else
+          best = std::max(best, s);
       }
       EXPECT_GT(own, best);
     }
@@ -225,26 +230,26 @@ TEST(SimulatedArm, VelocityMovesAreClampedAndStopAtTheLimits) {
 }
 
 TEST(Interpreter, ExecutesInstructionsOnTheArmTheyName) {
-  const Interpreter::Ptr in = Interpreter::simulated();
+  const Interpreter::Ptr in = restingInterpreter();
   PositionInstruction p;
-  p.arm = Arm::Right;
+  p.arm = Part::RightArm;
   p.targets = poseJoints(Arm::Right, Pose::Extended);
   p.duration = 1.0;
-  const EncoderReading leftBefore = in->encoders(Arm::Left);
+  const EncoderReading leftBefore = in->encoders(Part::LeftArm);
   in->execute(p);
-  EXPECT_TRUE(in->waitMotionDone(Arm::Right, 5.0));
-  EXPECT_EQ(in->encoders(Arm::Right).positions, p.targets);
-  EXPECT_EQ(in->encoders(Arm::Left).positions, leftBefore.positions);  // untouched
-  EXPECT_EQ(in->encoders(Arm::Left).time, 0.0);  // each arm has its own clock
+  EXPECT_TRUE(in->waitMotionDone(Part::RightArm, 5.0));
+  EXPECT_EQ(in->encoders(Part::RightArm).positions, p.targets);
+  EXPECT_EQ(in->encoders(Part::LeftArm).positions, leftBefore.positions);  // untouched
+  EXPECT_EQ(in->encoders(Part::LeftArm).time, 0.0);                        // each arm has its own clock
 
   VelocityInstruction v;
-  v.arm = Arm::Left;
+  v.arm = Part::LeftArm;
   v.velocities = {{-0.3, 0, 0, 0}};
   v.duration = 1.0;
-  const double pitchBefore = in->encoders(Arm::Left).positions[0];
+  const double pitchBefore = in->encoders(Part::LeftArm).positions[0];
   in->execute(v);
-  EXPECT_TRUE(in->waitMotionDone(Arm::Left, 5.0));
-  const EncoderReading after = in->encoders(Arm::Left);
+  EXPECT_TRUE(in->waitMotionDone(Part::LeftArm, 5.0));
+  const EncoderReading after = in->encoders(Part::LeftArm);
   EXPECT_LT(after.positions[0], pitchBefore - 0.25);
   EXPECT_EQ(after.speeds[0], 0.0);
 
@@ -252,12 +257,12 @@ TEST(Interpreter, ExecutesInstructionsOnTheArmTheyName) {
   p.targets = poseJoints(Arm::Right, Pose::ToHead);
   p.duration = 4.0;
   in->execute(p);
-  EXPECT_FALSE(in->waitMotionDone(Arm::Right, 1.0));
+  EXPECT_FALSE(in->waitMotionDone(Part::RightArm, 1.0));
   EXPECT_THROW(Interpreter(nullptr, makeArm()), UsageError);
 }
 
 TEST(IcubForwardModel, PredictionDoesNotDependOnWhichPairMovedTheArmBefore) {
-  const Interpreter::Ptr in = Interpreter::simulated();
+  const Interpreter::Ptr in = restingInterpreter();
   const IcubForwardModel::Ptr fm = boost::make_shared<IcubForwardModel>(in);
   const AspectKey elbow(skeleton::kLeftElbow);
   std::vector<double> forward, backward;
@@ -275,27 +280,27 @@ TEST(IcubForwardModel, PredictionDoesNotDependOnWhichPairMovedTheArmBefore) {
     EXPECT_EQ(forward[i], IcubForwardModel::armAnglesAt(Arm::Left, poseJoints(Arm::Left, kPoses[i]))[2]);
   }
   // The encoders hold the last target, and the clock says the motions took time.
-  EXPECT_EQ(in->encoders(Arm::Left).positions, poseJoints(Arm::Left, Pose::Resting));
-  EXPECT_GT(in->encoders(Arm::Left).time, 9 * 0.99);  // nine moves of at least 1 s
+  EXPECT_EQ(in->encoders(Part::LeftArm).positions, poseJoints(Arm::Left, Pose::Resting));
+  EXPECT_GT(in->encoders(Part::LeftArm).time, 9 * 0.99);  // nine moves of at least 1 s
 }
 
 TEST(IcubForwardModel, PredictsOnlyTheNamedArmAndChecksItsSignals) {
-  const Interpreter::Ptr in = Interpreter::simulated();
+  const Interpreter::Ptr in = restingInterpreter();
   const IcubForwardModel::Ptr fm = boost::make_shared<IcubForwardModel>(in);
   PositionInstruction p;
-  p.arm = Arm::Right;
+  p.arm = Part::RightArm;
   p.targets = poseJoints(Arm::Right, Pose::Crossed);
   const State::KPtr s = fm->compute(makeSignals(p));
   EXPECT_EQ(s->size(), 3u);
   for (const std::string& name : armAspects(Arm::Right)) EXPECT_TRUE(s->has(name)) << name;
 
   VelocityInstruction v;
-  v.arm = Arm::Right;
+  v.arm = Part::RightArm;
   v.velocities = {{0, 0.2, 0, 0}};
   v.duration = 0.5;
   const State::KPtr sv = fm->compute(makeSignals(v));
   const std::array<double, 3> expected =
-      IcubForwardModel::armAnglesAt(Arm::Right, in->encoders(Arm::Right).positions);
+      IcubForwardModel::armAnglesAt(Arm::Right, in->encoders(Part::RightArm).positions);
   EXPECT_EQ(sv->get<double>(skeleton::kRightArmShoulder), expected[0]);
 
   EXPECT_THROW(fm->compute(Signals::make()), UsageError);
@@ -327,6 +332,10 @@ class CountingArm : public ArmBackend {
   void velocityMove(const JointVector& v) override {
     Scope s(*this);
     arm_->velocityMove(v);
+  }
+  void handMove(double closure) override {
+    Scope s(*this);
+    arm_->handMove(closure);
   }
   void stop() override {
     Scope s(*this);

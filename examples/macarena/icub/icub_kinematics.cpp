@@ -119,35 +119,6 @@ constexpr double kHipOffsetZ = -0.1199;
 
 }  // namespace
 
-const char* armJointName(std::size_t joint) {
-  static const char* const names[kArmJoints] = {"shoulder_pitch", "shoulder_roll",
-                                                "shoulder_yaw", "elbow"};
-  if (joint >= kArmJoints) throw UsageError("iCub arm joint index out of range");
-  return names[joint];
-}
-
-JointLimits JointLimits::icub() {
-  JointLimits l;
-  l.min = {{-95 * kDeg, 0.0, -37 * kDeg, 5.5 * kDeg}};
-  l.max = {{5 * kDeg, 160.8 * kDeg, 100 * kDeg, 106 * kDeg}};
-  l.maxSpeed.fill(100 * kDeg);
-  l.maxAcceleration.fill(400 * kDeg);
-  return l;
-}
-
-JointVector JointLimits::clamp(const JointVector& q) const {
-  JointVector r;
-  for (std::size_t i = 0; i < kArmJoints; ++i) r[i] = std::max(min[i], std::min(max[i], q[i]));
-  return r;
-}
-
-bool JointLimits::contains(const JointVector& q) const {
-  for (std::size_t i = 0; i < kArmJoints; ++i) {
-    if (!(q[i] >= min[i] - 1e-9 && q[i] <= max[i] + 1e-9)) return false;
-  }
-  return true;
-}
-
 ArmPoints forwardKinematics(Arm arm, const JointVector& q) {
   const auto& table = dhTable(arm);
   // Joint values along the chain: torso (3) fixed, the four arm joints, wrist (3) fixed.
@@ -202,8 +173,7 @@ JointVector fitArmAngles(Arm arm, const std::array<double, 3>& target) {
   const JointLimits limits = JointLimits::icub();
   const JointVector other = hangingArm();
   const auto cost = [&](const JointVector& q) {
-    const skeleton::ArmAngles all =
-        arm == Arm::Left ? robotArmAngles(q, other) : robotArmAngles(other, q);
+    const skeleton::ArmAngles all = arm == Arm::Left ? robotArmAngles(q, other) : robotArmAngles(other, q);
     const std::array<double, 3> a = armAngles(all, arm);
     double c = 0;
     for (int i = 0; i < 3; ++i) {
@@ -222,8 +192,8 @@ JointVector fitArmAngles(Arm arm, const std::array<double, 3>& target) {
     for (int i1 = 0; i1 < kGrid; ++i1) {
       for (int i2 = 0; i2 < kGrid; ++i2) {
         for (int i3 = 0; i3 < kGrid; ++i3) {
-          const int idx[4] = {i0, i1, i2, i3};
-          for (std::size_t j = 0; j < kArmJoints; ++j) {
+          const int idx[kPoseJoints] = {i0, i1, i2, i3};
+          for (std::size_t j = 0; j < kPoseJoints; ++j) {
             q[j] = limits.min[j] + (limits.max[j] - limits.min[j]) * (idx[j] + 0.5) / kGrid;
           }
           const double c = cost(q);
@@ -239,7 +209,7 @@ JointVector fitArmAngles(Arm arm, const std::array<double, 3>& target) {
     bool improved = true;
     while (improved) {
       improved = false;
-      for (std::size_t j = 0; j < kArmJoints; ++j) {
+      for (std::size_t j = 0; j < kPoseJoints; ++j) {
         for (double sign : {1.0, -1.0}) {
           JointVector candidate = best;
           candidate[j] += sign * step;
@@ -262,8 +232,7 @@ const JointVector& poseJoints(Arm arm, Pose pose) {
     std::array<std::array<JointVector, kPoseCount>, 2> t;
     for (Arm a : kArms) {
       for (Pose p : kPoses) {
-        t[a == Arm::Left ? 0 : 1][poseIndex(p)] =
-            fitArmAngles(a, armAngles(referenceAngles(p, p), a));
+        t[a == Arm::Left ? 0 : 1][poseIndex(p)] = fitArmAngles(a, armAngles(referenceAngles(p, p), a));
       }
     }
     return t;

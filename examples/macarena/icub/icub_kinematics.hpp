@@ -14,16 +14,11 @@
  *   wrist pitch, wrist yaw (held at 0). Lengths (mm): torso to shoulder
  *   143.3 up and 23.36 forward, 107.74 out to the shoulder; upper arm 152.28
  *   (with a 15 elbow offset); forearm 137.3; palm 62.5 (16 to the side).
- * - Ranges (degrees, the tables above): shoulder pitch [-95, 5], shoulder
- *   roll [0, 160.8], shoulder yaw [-37, 100], elbow [5.5, 106].
+ * - Ranges and speed limits: JointLimits::icub() of the hammer::icub
+ *   library (include/hammer/icub/instructions.hpp), from the same tables.
  * - Hip joints: the leg tables of the same documentation ("iCub Forward
  *   Kinematics - Legs", T_Ro0 of the left leg: 68.1 mm to the side and
  *   119.9 mm below the root).
- * - Speed limit: 100 deg/s per joint, and acceleration limit 400 deg/s^2:
- *   assumptions of this example, not documented values (the pages above
- *   give no speed limits; 100 deg/s is the arm velocity bound that
- *   third-party iCub interface code uses for the simulated robot). Both are
- *   fields of JointLimits.
  *
  * Frames: the iCub root frame (waist) is x backward, y to the robot's
  * right, z up. Functions returning a Skeleton use the body frame of
@@ -34,6 +29,7 @@
 #include <cstddef>
 #include <string>
 
+#include <hammer/icub/instructions.hpp>
 #include <hammer/skeleton/angles.hpp>
 #include <hammer/skeleton/skeleton.hpp>
 
@@ -43,30 +39,24 @@ namespace HAMMER {
 namespace macarena {
 namespace icub {
 
-/** The four arm joints the iCub models command (joints 0-3 of an arm part). */
-constexpr std::size_t kArmJoints = 4;
+// The joints, their limits and names are the hammer::icub library's.
+using HAMMER::icub::armJointName;
+using HAMMER::icub::JointLimits;
+using HAMMER::icub::JointVector;
+using HAMMER::icub::kArmJoints;
+using HAMMER::icub::Part;
 
-/** One value per arm joint, in the order shoulder pitch, shoulder roll, shoulder yaw, elbow. */
-typedef std::array<double, kArmJoints> JointVector;
+/**
+ * The joints the Macarena poses use: shoulder pitch, roll, yaw and elbow
+ * (joints 0-3). The wrist joints (4-6) stay at 0: they turn the hand, not
+ * the arm angles.
+ */
+constexpr std::size_t kPoseJoints = 4;
 
-/** "shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow". @throws UsageError if out of range */
-const char* armJointName(std::size_t joint);
-
-/** Position, speed and acceleration limits of the four arm joints (radians, seconds). */
-struct JointLimits {
-  JointVector min{};
-  JointVector max{};
-  JointVector maxSpeed{};         ///< rad/s, > 0
-  JointVector maxAcceleration{};  ///< rad/s^2, > 0
-
-  /** The iCub v1 values listed in the file comment (the same for both arms). */
-  static JointLimits icub();
-
-  /** @p q with every joint clamped into [min, max]. */
-  JointVector clamp(const JointVector& q) const;
-  /** True if every joint of @p q lies in [min, max] (within 1e-9 rad). */
-  bool contains(const JointVector& q) const;
-};
+/** The arm part of @p arm. */
+inline Part part(Arm arm) { return arm == Arm::Left ? Part::LeftArm : Part::RightArm; }
+/** The arm of @p part. */
+inline Arm armOf(Part part) { return part == Part::LeftArm ? Arm::Left : Arm::Right; }
 
 /** Arm points of one forward-kinematics evaluation, body frame (x forward, y left, z up). */
 struct ArmPoints {
@@ -77,8 +67,9 @@ struct ArmPoints {
 };
 
 /**
- * Forward kinematics of one arm from the DH tables (torso and wrist joints at
- * 0). @p q in radians, not checked against the limits.
+ * Forward kinematics of one arm from the DH tables (torso joints at 0, the
+ * wrist joints of @p q ignored: taken as 0). @p q in radians, not checked
+ * against the limits.
  */
 ArmPoints forwardKinematics(Arm arm, const JointVector& q);
 
@@ -95,7 +86,8 @@ skeleton::ArmAngles robotArmAngles(const JointVector& left, const JointVector& r
 /**
  * Joints that reproduce, as closely as the joint limits allow, the three
  * arm angles @p target (arm-shoulder, arm-hip, elbow) of @p arm: a
- * deterministic grid search over the joint ranges followed by a shrinking
+ * deterministic grid search over the ranges of the kPoseJoints joints (the
+ * wrist stays at 0) followed by a shrinking
  * coordinate search, minimising the squared angle errors divided by the
  * thresholds of the Macarena confidence function (0.6 rad, 0.6 rad, π/2).
  * The other arm rests.

@@ -13,25 +13,23 @@ const char* exclusionGroup(Arm arm) { return arm == Arm::Left ? "icub.left_arm" 
 
 IcubPoseInverseModel::IcubPoseInverseModel(Arm arm, Pose pose, double duration)
     : InverseModel(pairName(arm, pose), armAspects(arm)), arm_(arm), pose_(pose) {
-  instruction_.arm = arm;
+  instruction_.arm = part(arm);
   instruction_.targets = poseJoints(arm, pose);
   instruction_.duration = duration;
   signals_ = makeSignals(instruction_);
 }
 
-Signals::KPtr IcubPoseInverseModel::execute(const State::KPtr& /*current*/,
-                                            const State::KPtr& /*target*/,
+Signals::KPtr IcubPoseInverseModel::execute(const State::KPtr& /*current*/, const State::KPtr& /*target*/,
                                             const ConfidenceMap& /*dependencies*/) {
   return signals_;
 }
 
-IcubForwardModel::IcubForwardModel(const Interpreter::Ptr& interpreter,
-                                   const IcubForwardOptions& options)
+IcubForwardModel::IcubForwardModel(const Interpreter::Ptr& interpreter, const IcubForwardOptions& options)
     : ForwardModel("icub_arms"),
       interpreter_(interpreter),
       options_(options),
-      position_(kPositionInstruction),
-      velocity_(kVelocityInstruction) {
+      position_(HAMMER::icub::kPositionInstruction),
+      velocity_(HAMMER::icub::kVelocityInstruction) {
   if (!interpreter_) throw UsageError("IcubForwardModel: null interpreter");
 }
 
@@ -39,8 +37,7 @@ std::array<double, 3> IcubForwardModel::armAnglesAt(Arm arm, const JointVector& 
   // The other arm hangs at its resting joints; it does not enter this arm's angles.
   const Arm other = arm == Arm::Left ? Arm::Right : Arm::Left;
   const JointVector& resting = poseJoints(other, Pose::Resting);
-  const skeleton::ArmAngles all =
-      arm == Arm::Left ? robotArmAngles(q, resting) : robotArmAngles(resting, q);
+  const skeleton::ArmAngles all = arm == Arm::Left ? robotArmAngles(q, resting) : robotArmAngles(resting, q);
   return armAngles(all, arm);
 }
 
@@ -49,9 +46,10 @@ State::KPtr IcubForwardModel::execute(const Signals::KPtr& signals) {
   const auto* velocity = signals->find<VelocityInstruction>(velocity_);
   if ((position == nullptr) == (velocity == nullptr)) {
     throw UsageError(std::string("IcubForwardModel: Signals must hold exactly one of ") +
-                     kPositionInstruction + " and " + kVelocityInstruction);
+                     HAMMER::icub::kPositionInstruction + " and " + HAMMER::icub::kVelocityInstruction);
   }
-  const Arm arm = position != nullptr ? position->arm : velocity->arm;
+  const Part moved = position != nullptr ? position->arm : velocity->arm;
+  const Arm arm = armOf(moved);
   if (position != nullptr) {
     interpreter_->execute(*position);
   } else {
@@ -60,11 +58,14 @@ State::KPtr IcubForwardModel::execute(const Signals::KPtr& signals) {
   // The motion always runs to its end before the encoders are read: the
   // prediction is where the instruction takes the arm, whichever pair of the
   // arm ran before.
-  if (!interpreter_->waitMotionDone(arm, options_.settleTimeout)) {
+  const bool fixed = interpreter_->options().settle == HAMMER::icub::SettleMode::FixedWait;
+  const bool settled =
+      fixed ? interpreter_->settle(moved) : interpreter_->waitMotionDone(moved, options_.settleTimeout);
+  if (!settled) {
     throw Error(std::string("iCub ") + armName(arm) + " arm did not settle within " +
-                std::to_string(options_.settleTimeout) + " s");
+                std::to_string(fixed ? interpreter_->options().fixedWait : options_.settleTimeout) + " s");
   }
-  const EncoderReading reading = interpreter_->encoders(arm);
+  const EncoderReading reading = interpreter_->encoders(moved);
   const std::array<double, 3> angles = armAnglesAt(arm, reading.positions);
   const StringVector& names = armAspects(arm);
   const State::Ptr prediction = State::make();
@@ -72,8 +73,11 @@ State::KPtr IcubForwardModel::execute(const Signals::KPtr& signals) {
   return prediction;
 }
 
-IcubRobot::IcubRobot(const IcubRobotOptions& options)
-    : IcubRobot(Interpreter::simulated(), options) {}
+Interpreter::Ptr restingInterpreter() {
+  return Interpreter::simulated(poseJoints(Arm::Left, Pose::Resting), poseJoints(Arm::Right, Pose::Resting));
+}
+
+IcubRobot::IcubRobot(const IcubRobotOptions& options) : IcubRobot(restingInterpreter(), options) {}
 
 IcubRobot::IcubRobot(const Interpreter::Ptr& interpreter, const IcubRobotOptions& options)
     : interpreter_(interpreter),
@@ -85,8 +89,8 @@ void IcubRobot::registerPosePairs(Core& core) {
     PairOptions pairOptions;
     pairOptions.exclusionGroup = exclusionGroup(arm);
     for (Pose pose : kPoses) {
-      core.registerPair(boost::make_shared<IcubPoseInverseModel>(arm, pose, options_.moveDuration),
-                        forward_, pairOptions);
+      core.registerPair(boost::make_shared<IcubPoseInverseModel>(arm, pose, options_.moveDuration), forward_,
+                        pairOptions);
     }
   }
 }

@@ -32,13 +32,20 @@
 #include <hammer/forward_model.hpp>
 #include <hammer/inverse_model.hpp>
 
-#include "macarena/icub/interpreter.hpp"
+#include <hammer/icub/interpreter.hpp>
+
+#include "macarena/icub/icub_kinematics.hpp"
 #include "macarena/macarena.hpp"
 #include "macarena/runner.hpp"
 
 namespace HAMMER {
 namespace macarena {
 namespace icub {
+
+using HAMMER::icub::EncoderReading;
+using HAMMER::icub::Interpreter;
+using HAMMER::icub::PositionInstruction;
+using HAMMER::icub::VelocityInstruction;
 
 /** The exclusion group of the pairs that move @p arm: "icub.left_arm" or "icub.right_arm". */
 const char* exclusionGroup(Arm arm);
@@ -71,7 +78,11 @@ class IcubPoseInverseModel : public InverseModel {
 
 /** Settings of IcubForwardModel. */
 struct IcubForwardOptions {
-  /** Longest wait for a motion to settle, seconds of simulated time. */
+  /**
+   * Longest wait for a motion to settle, seconds of the robot's time, when
+   * the Interpreter settles until the motion is done (with
+   * SettleMode::FixedWait the Interpreter's fixed wait applies).
+   */
   double settleTimeout = 5.0;
 };
 
@@ -113,6 +124,9 @@ class IcubForwardModel : public ForwardModel {
   AspectKey velocity_;
 };
 
+/** Interpreter::simulated() with both arms resting (poseJoints(arm, Pose::Resting)). */
+Interpreter::Ptr restingInterpreter();
+
 /** Settings of IcubRobot. */
 struct IcubRobotOptions {
   double moveDuration = 1.0;  ///< PositionInstruction::duration of the pose moves
@@ -126,7 +140,7 @@ struct IcubRobotOptions {
  */
 class IcubRobot : public RobotPairs {
  public:
-  /** With Interpreter::simulated(). */
+  /** With restingInterpreter(). */
   explicit IcubRobot(const IcubRobotOptions& options = IcubRobotOptions());
   /** With any Interpreter (e.g. over a real robot's backends). */
   IcubRobot(const Interpreter::Ptr& interpreter, const IcubRobotOptions& options);

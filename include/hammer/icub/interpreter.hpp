@@ -1,15 +1,16 @@
 #pragma once
 
 /** @file
- * The iCub's instructions and the Interpreter that executes them (paper,
- * section IV-D), behind an interface to the robot so that a YARP backend
- * (remote_controlboard with IPositionControl, IVelocityControl, IEncoders)
- * could replace the simulated arm shipped here.
+ * The Interpreter that executes the iCub's instructions (paper, section
+ * IV-D) on the robot, behind an interface to one arm part (ArmBackend), so
+ * that a YARP backend is a small class; the hammer::icub library ships a
+ * simulated arm. docs/execution.md maps every call to YARP's
+ * IPositionControl, IVelocityControl, IEncoders and IControlMode.
  *
  *     PositionInstruction / VelocityInstruction   (in Signals)
  *                    |
- *                Interpreter      one backend per arm part, waits in the backend's time
- *               /           \
+ *                Interpreter      one backend per arm part, waits in the backend's time:
+ *               /           \      until the motion is done, or a fixed time (the paper's 4 s)
  *      ArmBackend (left)   ArmBackend (right)     SimulatedArm: limits, speed limits,
  *                                                 a clock it advances itself
  */
@@ -18,46 +19,10 @@
 #include <boost/shared_ptr.hpp>
 #include <string>
 
-#include <hammer/state.hpp>
-
-#include "macarena/icub/icub_kinematics.hpp"
-#include "macarena/macarena.hpp"
+#include <hammer/icub/instructions.hpp>
 
 namespace HAMMER {
-namespace macarena {
 namespace icub {
-
-/**
- * Move the four arm joints of @p arm to @p targets (radians). The motion
- * takes at least @p duration seconds; the speed and acceleration limits may
- * make it longer. Targets outside the joint limits are clamped to them, as
- * the robot's controller does.
- */
-struct PositionInstruction {
-  Arm arm = Arm::Left;
-  JointVector targets{};
-  double duration = 1.0;
-};
-
-/**
- * Move the four arm joints of @p arm at @p velocities (rad/s) for
- * @p duration seconds, then stop. Speeds are clamped to the speed limits and
- * a joint stops at its position limits.
- */
-struct VelocityInstruction {
-  Arm arm = Arm::Left;
-  JointVector velocities{};
-  double duration = 0.5;
-};
-
-/** Aspect names under which the instructions travel in Signals. */
-constexpr const char* kPositionInstruction = "icub_position_instruction";
-constexpr const char* kVelocityInstruction = "icub_velocity_instruction";
-
-/** Signals holding @p instruction under kPositionInstruction. */
-Signals::Ptr makeSignals(const PositionInstruction& instruction);
-/** Signals holding @p instruction under kVelocityInstruction. */
-Signals::Ptr makeSignals(const VelocityInstruction& instruction);
 
 /** What the encoders of one arm report at one instant. */
 struct EncoderReading {
@@ -65,6 +30,7 @@ struct EncoderReading {
   JointVector positions{};      ///< rad
   JointVector speeds{};         ///< rad/s
   JointVector accelerations{};  ///< rad/s^2
+  double hand = 0;              ///< hand closure, 0 open .. 1 closed
 };
 
 /**
@@ -72,9 +38,9 @@ struct EncoderReading {
  * control board offers (positionMove, velocityMove, stop, checkMotionDone,
  * getEncoders/Speeds/Accelerations) plus the backend's notion of time.
  *
- * Thread safety: one thread at a time per backend. The Macarena pairs of
- * one arm share an exclusion group, so the Core never calls an arm's
- * backend from two threads; SimulatedArm checks it.
+ * Thread safety: one thread at a time per backend. Pairs that drive one
+ * arm share an exclusion group, so the Core never calls an arm's backend
+ * from two threads; SimulatedArm checks it.
  */
 class ArmBackend {
  public:
@@ -88,9 +54,11 @@ class ArmBackend {
   virtual void positionMove(const JointVector& targets, double duration) = 0;
   /** Starts moving at @p velocities until stop() or another command; returns at once. */
   virtual void velocityMove(const JointVector& velocities) = 0;
+  /** Starts opening (0) or closing (1) the hand, or anything between; returns at once. */
+  virtual void handMove(double closure) = 0;
   /** Decelerates every joint to rest. */
   virtual void stop() = 0;
-  /** True when no joint is moving or about to move. */
+  /** True when no joint and not the hand is moving or about to move. */
   virtual bool motionDone() = 0;
   virtual EncoderReading encoders() = 0;
   /** The backend's clock, seconds. */
@@ -110,7 +78,8 @@ class ArmBackend {
  * the joints are exactly at the (clamped) targets with zero speed, so a
  * reading after motionDone() does not depend on where the arm came from.
  * Velocity moves ramp each joint towards its (clamped) velocity at the
- * acceleration limit and stop it at its position limits.
+ * acceleration limit and stop it at its position limits. The hand moves
+ * its closure linearly at JointLimits::handSpeed.
  *
  * Time only passes in delay(): the clock advances in ticks of @p tick
  * seconds; nothing sleeps.
@@ -138,6 +107,8 @@ class SimulatedArm : public ArmBackend {
   void positionMove(const JointVector& targets, double duration) override;
   /** @throws UsageError if a velocity is not finite */
   void velocityMove(const JointVector& velocities) override;
+  /** @throws UsageError if @p closure is not in [0, 1] */
+  void handMove(double closure) override;
   void stop() override;
   bool motionDone() override;
   EncoderReading encoders() override;
@@ -168,19 +139,32 @@ class SimulatedArm : public ArmBackend {
   std::array<std::array<double, 6>, kArmJoints> coefficients_{};
   // Velocity mode: commanded (clamped) velocities.
   JointVector commandedVelocity_{};
+  double hand_ = 0;  // closure now and its target
+  double handTarget_ = 0;
   std::size_t commands_ = 0;
   std::atomic<bool> busy_{false};
+};
+
+/** How Interpreter::settle() waits for a motion. */
+enum class SettleMode {
+  UntilMotionDone,  ///< poll motionDone() every pollPeriod, up to timeout
+  FixedWait         ///< wait fixedWait seconds, as the paper's iCub did (4 s), then read the encoders
 };
 
 /** Settings of the Interpreter. */
 struct InterpreterOptions {
   /** How often waitMotionDone() polls the backend, seconds. */
   double pollPeriod = 0.01;
+  SettleMode settle = SettleMode::UntilMotionDone;
+  /** Longest wait of settle() in UntilMotionDone mode, seconds. */
+  double timeout = 5.0;
+  /** Wait of settle() in FixedWait mode, seconds (the paper: 4). */
+  double fixedWait = 4.0;
 };
 
 /**
- * Executes instructions on the arm each one names and reads the encoders
- * (paper, IV-D).
+ * Executes instructions on the arm each one names, waits for the motion
+ * and reads the encoders (paper, IV-D).
  *
  * Thread safety: the Interpreter itself is immutable after construction;
  * calls for different arms may run concurrently (each goes to its own
@@ -190,14 +174,15 @@ class Interpreter {
  public:
   typedef boost::shared_ptr<Interpreter> Ptr;
 
-  /** @throws UsageError if a backend is null or options.pollPeriod is not positive */
+  /** @throws UsageError if a backend is null or a period, time-out or wait is not positive */
   Interpreter(const ArmBackend::Ptr& left, const ArmBackend::Ptr& right,
               const InterpreterOptions& options = InterpreterOptions());
 
-  /** Two SimulatedArms with the iCub limits, arms hanging, in an Interpreter. */
-  static Ptr simulated();
+  /** Two SimulatedArms with the iCub limits, at the given joints, in an Interpreter. */
+  static Ptr simulated(const JointVector& left = JointVector{}, const JointVector& right = JointVector{},
+                       const InterpreterOptions& options = InterpreterOptions());
 
-  /** Starts the move and returns. @throws UsageError as SimulatedArm::positionMove */
+  /** Starts the move (and the hand's) and returns. @throws UsageError as SimulatedArm::positionMove */
   void execute(const PositionInstruction& instruction);
   /**
    * Runs the velocity move for its duration (in the backend's time), then
@@ -209,12 +194,19 @@ class Interpreter {
    * Waits (in the backend's time) until the arm's motion is done, polling
    * every pollPeriod. @return false if it was still moving after @p timeout s
    */
-  bool waitMotionDone(Arm arm, double timeout);
+  bool waitMotionDone(Part arm, double timeout);
+
+  /**
+   * Waits as options().settle says: until the motion is done (up to
+   * options().timeout), or options().fixedWait seconds.
+   * @return whether the motion is done afterwards
+   */
+  bool settle(Part arm);
 
   /** The arm's encoders now. */
-  EncoderReading encoders(Arm arm);
+  EncoderReading encoders(Part arm);
 
-  ArmBackend& backend(Arm arm) const;
+  ArmBackend& backend(Part arm) const;
   const InterpreterOptions& options() const { return options_; }
 
  private:
@@ -224,5 +216,4 @@ class Interpreter {
 };
 
 }  // namespace icub
-}  // namespace macarena
 }  // namespace HAMMER

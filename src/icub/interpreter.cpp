@@ -1,4 +1,4 @@
-#include "macarena/icub/interpreter.hpp"
+#include <hammer/icub/interpreter.hpp>
 
 #include <algorithm>
 #include <boost/make_shared.hpp>
@@ -7,7 +7,6 @@
 #include <hammer/errors.hpp>
 
 namespace HAMMER {
-namespace macarena {
 namespace icub {
 
 namespace {
@@ -24,19 +23,11 @@ bool allFinite(const JointVector& v) {
 constexpr double kMinJerkPeakSpeed = 1.875;
 constexpr double kMinJerkPeakAcceleration = 5.773502691896258;
 
+void startHand(ArmBackend& backend, Hand hand) {
+  if (hand != Hand::Keep) backend.handMove(hand == Hand::Close ? 1.0 : 0.0);
+}
+
 }  // namespace
-
-Signals::Ptr makeSignals(const PositionInstruction& instruction) {
-  Signals::Ptr s = Signals::make();
-  s->put(kPositionInstruction, instruction);
-  return s;
-}
-
-Signals::Ptr makeSignals(const VelocityInstruction& instruction) {
-  Signals::Ptr s = Signals::make();
-  s->put(kVelocityInstruction, instruction);
-  return s;
-}
 
 ArmBackend::~ArmBackend() = default;
 
@@ -61,17 +52,18 @@ class SimulatedArm::CallGuard {
   SimulatedArm& arm_;
 };
 
-SimulatedArm::SimulatedArm(const std::string& name, const JointLimits& limits,
-                           const JointVector& initial, double tick)
+SimulatedArm::SimulatedArm(const std::string& name, const JointLimits& limits, const JointVector& initial,
+                           double tick)
     : name_(name), limits_(limits), tick_(tick) {
   for (std::size_t j = 0; j < kArmJoints; ++j) {
-    if (!std::isfinite(limits.min[j]) || !std::isfinite(limits.max[j]) ||
-        limits.min[j] > limits.max[j] || !(limits.maxSpeed[j] > 0) ||
-        !(limits.maxAcceleration[j] > 0) || !std::isfinite(limits.maxSpeed[j]) ||
+    if (!std::isfinite(limits.min[j]) || !std::isfinite(limits.max[j]) || limits.min[j] > limits.max[j] ||
+        !(limits.maxSpeed[j] > 0) || !(limits.maxAcceleration[j] > 0) || !std::isfinite(limits.maxSpeed[j]) ||
         !std::isfinite(limits.maxAcceleration[j])) {
-      throw UsageError("simulated iCub arm \"" + name + "\": bad limits for joint " +
-                       armJointName(j));
+      throw UsageError("simulated iCub arm \"" + name + "\": bad limits for joint " + armJointName(j));
     }
+  }
+  if (!(limits.handSpeed > 0) || !std::isfinite(limits.handSpeed)) {
+    throw UsageError("simulated iCub arm \"" + name + "\": bad hand speed");
   }
   if (!(tick > 0) || !std::isfinite(tick)) {
     throw UsageError("simulated iCub arm \"" + name + "\": tick must be positive");
@@ -129,10 +121,18 @@ void SimulatedArm::velocityMove(const JointVector& velocities) {
   }
   ++commands_;
   for (std::size_t j = 0; j < kArmJoints; ++j) {
-    commandedVelocity_[j] =
-        std::max(-limits_.maxSpeed[j], std::min(limits_.maxSpeed[j], velocities[j]));
+    commandedVelocity_[j] = std::max(-limits_.maxSpeed[j], std::min(limits_.maxSpeed[j], velocities[j]));
   }
   mode_ = Mode::Velocity;
+}
+
+void SimulatedArm::handMove(double closure) {
+  CallGuard guard(*this);
+  if (!(closure >= 0 && closure <= 1)) {
+    throw UsageError("simulated iCub arm \"" + name_ + "\": hand closure must lie in [0, 1]");
+  }
+  ++commands_;
+  handTarget_ = closure;
 }
 
 void SimulatedArm::stop() {
@@ -143,6 +143,7 @@ void SimulatedArm::stop() {
 
 bool SimulatedArm::motionDone() {
   CallGuard guard(*this);
+  if (hand_ != handTarget_) return false;
   if (mode_ == Mode::Position) return false;
   if (mode_ == Mode::Velocity) {
     for (std::size_t j = 0; j < kArmJoints; ++j) {
@@ -159,6 +160,7 @@ EncoderReading SimulatedArm::encoders() {
   r.positions = q_;
   r.speeds = v_;
   r.accelerations = a_;
+  r.hand = hand_;
   return r;
 }
 
@@ -185,6 +187,13 @@ void SimulatedArm::sampleTrajectory(double t) {
 }
 
 void SimulatedArm::advance(double dt) {
+  // The hand: linear in closure, at its speed limit; exactly at the target when it arrives.
+  const double handStep = limits_.handSpeed * dt;
+  if (std::abs(handTarget_ - hand_) <= handStep) {
+    hand_ = handTarget_;
+  } else {
+    hand_ += handTarget_ > hand_ ? handStep : -handStep;
+  }
   if (mode_ == Mode::Position) {
     // The profile is analytic: jump straight to the end of the interval.
     time_ += dt;
@@ -235,23 +244,26 @@ Interpreter::Interpreter(const ArmBackend::Ptr& left, const ArmBackend::Ptr& rig
                          const InterpreterOptions& options)
     : left_(left), right_(right), options_(options) {
   if (!left_ || !right_) throw UsageError("iCub Interpreter: null backend");
-  if (!(options_.pollPeriod > 0) || !std::isfinite(options_.pollPeriod)) {
-    throw UsageError("iCub Interpreter: poll period must be positive");
-  }
+  const auto positive = [](double x) { return x > 0 && std::isfinite(x); };
+  if (!positive(options_.pollPeriod)) throw UsageError("iCub Interpreter: poll period must be positive");
+  if (!positive(options_.timeout)) throw UsageError("iCub Interpreter: settle time-out must be positive");
+  if (!positive(options_.fixedWait)) throw UsageError("iCub Interpreter: fixed wait must be positive");
 }
 
-Interpreter::Ptr Interpreter::simulated() {
+Interpreter::Ptr Interpreter::simulated(const JointVector& left, const JointVector& right,
+                                        const InterpreterOptions& options) {
   const JointLimits limits = JointLimits::icub();
   return boost::make_shared<Interpreter>(
-      boost::make_shared<SimulatedArm>("left_arm", limits, poseJoints(Arm::Left, Pose::Resting)),
-      boost::make_shared<SimulatedArm>("right_arm", limits,
-                                       poseJoints(Arm::Right, Pose::Resting)));
+      boost::make_shared<SimulatedArm>(partName(Part::LeftArm), limits, left),
+      boost::make_shared<SimulatedArm>(partName(Part::RightArm), limits, right), options);
 }
 
-ArmBackend& Interpreter::backend(Arm arm) const { return arm == Arm::Left ? *left_ : *right_; }
+ArmBackend& Interpreter::backend(Part arm) const { return arm == Part::LeftArm ? *left_ : *right_; }
 
 void Interpreter::execute(const PositionInstruction& instruction) {
-  backend(instruction.arm).positionMove(instruction.targets, instruction.duration);
+  ArmBackend& b = backend(instruction.arm);
+  b.positionMove(instruction.targets, instruction.duration);
+  startHand(b, instruction.hand);
 }
 
 void Interpreter::execute(const VelocityInstruction& instruction) {
@@ -259,12 +271,20 @@ void Interpreter::execute(const VelocityInstruction& instruction) {
     throw UsageError("iCub velocity instruction: duration must be finite and >= 0");
   }
   ArmBackend& b = backend(instruction.arm);
+  startHand(b, instruction.hand);
   b.velocityMove(instruction.velocities);
   b.delay(instruction.duration);
   b.stop();
 }
 
-bool Interpreter::waitMotionDone(Arm arm, double timeout) {
+bool Interpreter::settle(Part arm) {
+  if (options_.settle == SettleMode::UntilMotionDone) return waitMotionDone(arm, options_.timeout);
+  ArmBackend& b = backend(arm);
+  b.delay(options_.fixedWait);
+  return b.motionDone();
+}
+
+bool Interpreter::waitMotionDone(Part arm, double timeout) {
   ArmBackend& b = backend(arm);
   const double start = b.now();
   while (!b.motionDone()) {
@@ -274,8 +294,7 @@ bool Interpreter::waitMotionDone(Arm arm, double timeout) {
   return true;
 }
 
-EncoderReading Interpreter::encoders(Arm arm) { return backend(arm).encoders(); }
+EncoderReading Interpreter::encoders(Part arm) { return backend(arm).encoders(); }
 
 }  // namespace icub
-}  // namespace macarena
 }  // namespace HAMMER
