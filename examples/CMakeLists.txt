@@ -7,6 +7,7 @@ target_link_libraries(hammer_hello PRIVATE hammer hammer_build_flags)
 add_library(hammer_macarena STATIC
   macarena/confidence.cpp
   macarena/dance.cpp
+  macarena/imitation.cpp
   macarena/macarena.cpp
   macarena/runner.cpp
   macarena/svg_plot.cpp)
@@ -17,7 +18,8 @@ target_compile_definitions(hammer_macarena PRIVATE
 
 add_library(hammer_macarena_nao STATIC
   macarena/nao/nao_kinematics.cpp
-  macarena/nao/nao_models.cpp)
+  macarena/nao/nao_models.cpp
+  macarena/nao/nao_trajectory.cpp)
 target_link_libraries(hammer_macarena_nao PUBLIC hammer_macarena PRIVATE hammer_build_flags)
 add_executable(hammer_nao_macarena nao_macarena.cpp)
 target_link_libraries(hammer_nao_macarena PRIVATE hammer_macarena_nao hammer_build_flags)
@@ -31,6 +33,7 @@ target_link_libraries(hammer_generate_recording PRIVATE hammer_macarena_human ha
 
 # The iCub: pose instructions and the forward model the ten pairs share, over hammer::icub.
 add_library(hammer_macarena_icub STATIC
+  macarena/icub/icub_imitation.cpp
   macarena/icub/icub_kinematics.cpp
   macarena/icub/icub_models.cpp)
 target_link_libraries(hammer_macarena_icub PUBLIC hammer_macarena hammer_icub PRIVATE hammer_build_flags)

@@ -41,8 +41,8 @@
 //       >>> Macarena #1 detected: frames 30-329 (1.00-10.97 s), intervals 2-21
 //       ...
 //     1446 frames, 96 intervals (last 6 frames not decided)
-//     pose accuracy over 96 labelled intervals: left 95.8 % (92/96), right 96.9 % (93/96), both arms 92.7 % (89/96), pose 96.4 %
-//     Macarena performances detected: 3 (the recording contains 3)
+//     pose accuracy over 96 labelled intervals: left 95.8 % (92/96), right 96.9 % (93/96), both arms 92.7 %
+//     (89/96), pose 96.4 % Macarena performances detected: 3 (the recording contains 3)
 
 #include <exception>
 #include <iostream>
@@ -63,7 +63,8 @@ int main(int argc, char** argv) {
   }
   try {
     icub::IcubRobot robot;
-    runMacarena(options, robot, std::cout);
+    // With the trajectory on standard output, the report goes to stderr.
+    runMacarena(options, robot, options.imitate == "-" ? std::cerr : std::cout);
   } catch (const std::exception& e) {
     std::cerr << "hammer_icub_macarena: " << e.what() << "\n";
     return 1;

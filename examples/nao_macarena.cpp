@@ -56,7 +56,8 @@ int main(int argc, char** argv) {
   }
   try {
     nao::NaoRobot nao;
-    runMacarena(options, nao, std::cout);
+    // With the trajectory on standard output, the report goes to stderr.
+    runMacarena(options, nao, options.imitate == "-" ? std::cerr : std::cout);
   } catch (const std::exception& e) {
     std::cerr << "hammer_nao_macarena: " << e.what() << "\n";
     return 1;

@@ -2,6 +2,7 @@
 add_library(hammer
   aspect_key.cpp
   attention.cpp
+  body.cpp
   core.cpp
   dictionary.cpp
   errors.cpp

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace HAMMER {
 
@@ -102,5 +103,12 @@ ParseError::ParseError(const std::string& file, std::size_t line, std::size_t co
       line_(line),
       column_(column),
       reason_(message) {}
+
+ExecutionError::ExecutionError(const std::string& pair, const std::string& message,
+                               std::exception_ptr original)
+    : Error("executing the Signals of pair '" + pair + "': " + message),
+      pair_(pair),
+      message_(message),
+      original_(std::move(original)) {}
 
 }  // namespace HAMMER

@@ -31,7 +31,11 @@ StepRunner::StepRunner(std::size_t workers, std::chrono::nanoseconds inlineThres
   errors_.reserve(4);
 }
 
-void StepRunner::setConfidences(double value) { std::fill(confidences_.begin(), confidences_.end(), value); }
+void StepRunner::setConfidences(double value) {
+  std::fill(confidences_.begin(), confidences_.end(), value);
+  std::fill(evaluations_.begin(), evaluations_.end(), 0);
+  std::fill(lastChange_.begin(), lastChange_.end(), 0.0);
+}
 
 // ------------------------------------------------------------------- step
 
@@ -72,6 +76,7 @@ void StepRunner::attend(const Schedule& schedule, const StepInput& step) {
         request.pair = pair;
         request.confidence = confidences_[pair];
         request.evaluations = evaluations_[pair];
+        request.lastChange = lastChange_[pair];
         request.neverRan = lastRun_[pair] == 0;
         request.idleSteps = step.index - (request.neverRan ? 0 : lastRun_[pair] - 1);
         request.amount = resource.amounts[r];
@@ -173,6 +178,7 @@ inline void StepRunner::evaluate(const PairSpec& pair, PairRun& run, const StepI
     throw NonFiniteConfidenceError(pair.name, step.index, delta);
   confidence = sum;
   ++evaluations_[pair.index];
+  lastChange_[pair.index] = delta;
 }
 
 // 2. Signals = inverse(view_t, target, dependencies); prediction_t+1 = forward(Signals).

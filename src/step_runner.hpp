@@ -94,11 +94,13 @@ class StepRunner {
   void addConfidence(double value) {
     confidences_.push_back(value);
     evaluations_.push_back(0);
+    lastChange_.push_back(0.0);
     lastRun_.push_back(0);
   }
   void setConfidence(std::size_t pair, double value) {
     confidences_[pair] = value;
     evaluations_[pair] = 0;
+    lastChange_[pair] = 0.0;
   }
   void setConfidences(double value);
 
@@ -167,6 +169,7 @@ class StepRunner {
   // Attention (attend()): per pair in registration order, and scratch space
   // sized at adoption so that a step allocates nothing.
   std::vector<std::uint64_t> evaluations_;  // evaluations since the confidence was last set
+  std::vector<double> lastChange_;          // the change of the last of them
   std::vector<std::uint64_t> lastRun_;      // 1 + index of the step the pair last ran in, 0 never
   std::vector<AttentionRequest> requests_;
   std::unique_ptr<bool[]> granted_;  // for the policy, one per request of the largest resource

@@ -344,11 +344,17 @@ TEST(Attention, MeanConfidenceSaliencyTriesEveryPairFirst) {
   known.confidence = 3.0;
   known.evaluations = 4;
   EXPECT_DOUBLE_EQ(meanConfidenceSaliency(known), 0.75);
-  TopKAttention policy(2, true);
+  known.lastChange = 0.5;
+  EXPECT_DOUBLE_EQ(recentConfidenceSaliency(known), 0.5);
+  EXPECT_EQ(recentConfidenceSaliency(fresh), std::numeric_limits<double>::infinity());
+  EXPECT_DOUBLE_EQ(confidenceSaliency(known), 3.0);
+  TopKAttention policy(2, &meanConfidenceSaliency);
   EXPECT_DOUBLE_EQ(policy.saliency(known), 0.75);
   policy.set("left", 1);
   EXPECT_EQ(policy.k("left"), 1u);
   EXPECT_EQ(policy.k("right"), 2u);
+  EXPECT_THROW(TopKAttention(1, &confidenceSaliency, 2), UsageError);
+  EXPECT_THROW(TopKAttention(1, SaliencyFunction()), UsageError);
 }
 
 // ------------------------------------------------------------ blocking pairs

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <array>
+#include <boost/make_shared.hpp>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <iostream>
 #include <ostream>
 
 #include <hammer/errors.hpp>
@@ -20,6 +23,10 @@ namespace HAMMER {
 namespace macarena {
 
 RobotPairs::~RobotPairs() = default;
+
+std::unique_ptr<ImitationBody> RobotPairs::imitationBody(std::ostream& /*out*/) {
+  throw UsageError(name() + " cannot imitate");
+}
 
 namespace {
 
@@ -85,6 +92,22 @@ struct LabelCounts {
   bool isMajority(std::size_t arm, Pose pose) const { return counts[arm][poseIndex(pose)] == max(arm); }
 };
 
+// Counts, per step, the pose pairs that ran and those attention skipped.
+void countPoseRuns(Core& core, MacarenaResult& result) {
+  const StringVector pairs = core.pairs();
+  std::vector<std::size_t> poses;
+  for (const std::string& name : allPairNames())
+    poses.push_back(static_cast<std::size_t>(std::find(pairs.begin(), pairs.end(), name) - pairs.begin()));
+  // The observer runs on the Core's thread, but only while the runner waits in step().
+  core.addStepObserver([poses, &result](const StepInfo& info) {
+    for (std::size_t index : poses) {
+      const PairStatus status = info.outputs->status(index);
+      if (status == PairStatus::Ran) ++result.poseRuns;
+      if (status == PairStatus::Skipped) ++result.poseSkips;
+    }
+  });
+}
+
 }  // namespace
 
 double Accuracy::left() const { return ratio(leftCorrect, scored); }
@@ -124,6 +147,23 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
   danceOptions.interval = options.interval;
   danceOptions.fsm = options.fsm;
   const DanceModel::Ptr dance = DanceModel::registerWith(*core, danceOptions);
+  if (options.attention > 0) core->setAttention(macarenaAttention(options.attention));
+  countPoseRuns(*core, result);
+
+  // Imitation: the body writes to the file (or stdout) while the Core's pairs rehearse.
+  std::ofstream imitationFile;
+  std::unique_ptr<ImitationBody> body;
+  std::unique_ptr<Imitator> imitator;
+  if (!options.imitate.empty()) {
+    std::ostream* imitationOut = &std::cout;
+    if (options.imitate != "-") {
+      imitationFile.open(options.imitate);
+      if (!imitationFile) throw Error("cannot write the imitation trajectory to " + options.imitate);
+      imitationOut = &imitationFile;
+    }
+    body = robot.imitationBody(*imitationOut);
+    imitator.reset(new Imitator(*core, *body, options.confidence));
+  }
 
   out << "HAMMER Macarena: " << robot.name() << " on " << options.recording << "\n"
       << "  " << core->pairCount() << " pairs in " << core->levels() << " levels, " << core->threads()
@@ -190,6 +230,8 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
     }
     counts = LabelCounts();
     result.intervals.push_back(interval);
+    if (imitator)
+      imitator->imitate(decision.figure, interval.endTime, interval.labelled ? &interval.truth : nullptr);
 
     if (options.printTimeline) {
       out << "  " << padLeft(std::to_string(decision.index), 3) << "  "
@@ -213,6 +255,13 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
   }
   result.skippedFrames = reader->skippedFrames();
   result.detections = dance->detections();
+  if (imitator) {
+    body->finish();
+    result.imitated = imitator->decisions();
+    result.imitation = imitator->accuracy();
+    if (options.imitate != "-" && !imitationFile)
+      throw Error("writing the imitation trajectory to " + options.imitate + " failed");
+  }
 
   out << "\n" << result.frames << " frames, " << result.intervals.size() << " intervals";
   const std::size_t trailing = result.frames % options.interval;
@@ -225,6 +274,24 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
         << a.leftCorrect << "/" << a.scored << "), right " << percent(a.right()) << " (" << a.rightCorrect
         << "/" << a.scored << "), both arms " << percent(a.both()) << " (" << a.bothCorrect << "/" << a.scored
         << "), pose " << percent(a.pose()) << "\n";
+  }
+  if (options.attention > 0 || result.poseSkips > 0) {
+    out << "attention k = " << options.attention << " per arm: pose pairs ran " << result.poseRuns
+        << " times, skipped " << result.poseSkips << " ("
+        << percent(ratio(result.poseSkips, result.poseRuns + result.poseSkips))
+        << " of the pose-pair steps)\n";
+  }
+  if (imitator) {
+    out << "imitation: " << result.imitated << " decisions sent to the " << robot.name()
+        << " body, trajectory in "
+        << (options.imitate == "-" ? std::string("standard output") : options.imitate) << "\n";
+    const ImitationAccuracy& im = result.imitation;
+    if (im.scored > 0) {
+      out << "imitation accuracy over " << im.scored
+          << " labelled decisions (measured angles within theta): left " << percent(im.left()) << ", right "
+          << percent(im.right()) << ", both arms " << percent(im.both()) << ", arms " << percent(im.arms())
+          << "\n";
+    }
   }
   out << "Macarena performances detected: " << result.detections.size();
   if (result.expectedPerformances >= 0) {
@@ -270,6 +337,11 @@ MacarenaOptions parseArguments(int argc, const char* const* argv, const std::str
       options.svgPath = value();
     } else if (arg == "--quiet") {
       options.printTimeline = false;
+    } else if (arg == "--imitate") {
+      options.imitate = value();
+      if (options.imitate.empty()) throw UsageError("--imitate expects a file name or -");
+    } else if (arg == "--attention") {
+      options.attention = parseCount(arg, value(), 1);
     } else if (!arg.empty() && arg[0] == '-') {
       throw UsageError("unknown option " + arg);
     } else if (!haveRecording) {
@@ -285,6 +357,7 @@ MacarenaOptions parseArguments(int argc, const char* const* argv, const std::str
 std::string usage(const std::string& program) {
   return "usage: " + program +
          " [recording] [--threads N] [--svg out.svg] [--interval N] [--quiet]\n"
+         "         [--imitate FILE|-] [--attention K]\n"
          "  recording   skeleton recording (own CSV, MSRC-12 or PRECOG);\n"
          "              default: " +
          defaultRecordingPath() +
@@ -292,7 +365,16 @@ std::string usage(const std::string& program) {
          "  --threads   worker threads of the Core (default 1)\n"
          "  --svg       write the confidence plot to this file\n"
          "  --interval  frames per decision (default 15)\n"
-         "  --quiet     print only the detections and the accuracy\n";
+         "  --quiet     print only the detections and the accuracy\n"
+         "  --imitate   after each decision, send the winning pose pair of each arm\n"
+         "              to the robot's body, which writes its trajectory (CSV) to\n"
+         "              FILE ('-': standard output; the report then goes to stderr)\n"
+         "  --attention each arm goes to its K most salient pose pairs each step\n"
+         "              (default: attention off, all five run)\n";
+}
+
+AttentionPolicy::Ptr macarenaAttention(std::size_t k) {
+  return boost::make_shared<TopKAttention>(k, &recentConfidenceSaliency, k >= 2 ? 1 : 0);
 }
 
 std::string defaultRecordingPath() {

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 
 #include "macarena/confidence.hpp"
 #include "macarena/dance.hpp"
+#include "macarena/imitation.hpp"
 #include "macarena/macarena.hpp"
 
 namespace HAMMER {
@@ -40,6 +42,12 @@ class RobotPairs {
    * @throws RegistrationError as Core::registerPair
    */
   virtual void registerPosePairs(Core& core) = 0;
+  /**
+   * The body that imitates the person (MacarenaOptions::imitate), writing
+   * what it does to @p out (which outlives it).
+   * @throws UsageError if the robot cannot imitate (the default)
+   */
+  virtual std::unique_ptr<ImitationBody> imitationBody(std::ostream& out);
 };
 
 /** Settings of runMacarena(). */
@@ -56,6 +64,18 @@ struct MacarenaOptions {
   ConfidenceOptions confidence;  ///< thresholds of equation 2
   FsmOptions fsm;                ///< tolerance of the FSM
   bool printTimeline = true;     ///< print one line per interval
+  /**
+   * Imitate: after each decision, send the winning pose pair of each arm to
+   * the robot's body (RobotPairs::imitationBody), which writes its
+   * trajectory to this file ("-": standard output). Empty: no imitation.
+   */
+  std::string imitate;
+  /**
+   * Attention: each arm's resource (the pairs' PairOptions::resources) goes
+   * to k of its pose pairs each step (macarenaAttention(k)). 0: attention
+   * off, every pair runs every step.
+   */
+  std::size_t attention = 0;
 };
 
 /** One interval as the runner saw it. */
@@ -102,6 +122,10 @@ struct MacarenaResult {
   Accuracy accuracy;
   bool labelled = false;          ///< the recording has left_pose/right_pose columns
   int expectedPerformances = -1;  ///< from "# macarena_performances: N", -1 if absent
+  std::size_t poseRuns = 0;       ///< steps in which a pose pair ran, summed over the ten
+  std::size_t poseSkips = 0;      ///< steps in which attention skipped a pose pair, likewise
+  std::size_t imitated = 0;       ///< decisions sent to the body (MacarenaOptions::imitate)
+  ImitationAccuracy imitation;    ///< the body's measured angles against the labels
 };
 
 /**
@@ -123,7 +147,8 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
 
 /**
  * Parses the command line shared by the examples:
- * `[recording] [--threads N] [--svg out.svg] [--interval N] [--quiet]`.
+ * `[recording] [--threads N] [--svg out.svg] [--interval N] [--quiet]
+ * [--imitate FILE] [--attention K]`.
  * @p defaultRecording is used when no recording is given.
  * @throws UsageError on an unknown option or a bad number
  */
@@ -131,6 +156,16 @@ MacarenaOptions parseArguments(int argc, const char* const* argv, const std::str
 
 /** The usage line of parseArguments(). */
 std::string usage(const std::string& program);
+
+/**
+ * The Macarena's attention policy: TopKAttention with k places per arm,
+ * saliency recentConfidenceSaliency() (the Macarena confidence changes are
+ * never negative, so sums would favour whoever was attended first), and,
+ * for k >= 2, one of the places given in turn to the arm's other poses, so
+ * that a pose the person begins is noticed within a few steps.
+ * docs/attention.md has the measurements behind the choice.
+ */
+AttentionPolicy::Ptr macarenaAttention(std::size_t k);
 
 /** The shipped recording: examples/data/macarena_synthetic.csv of the source tree. */
 std::string defaultRecordingPath();

@@ -16,6 +16,7 @@
  *              the others are skipped
  */
 
+#include <boost/function.hpp>
 #include <boost/shared_ptr.hpp>
 #include <cstddef>
 #include <cstdint>
@@ -39,6 +40,7 @@ struct AttentionRequest {
   std::size_t pair = 0;           ///< registration index (Core::pairs() order)
   double confidence = 0.0;        ///< as of the last completed step (setters applied)
   std::uint64_t evaluations = 0;  ///< confidence updates since it was last set or reset
+  double lastChange = 0.0;        ///< confidence change of its last evaluation (0 if none since the reset)
   std::uint64_t idleSteps = 0;    ///< steps since the pair last ran (all steps so far if never)
   bool neverRan = true;           ///< the pair has not run since registration
   double amount = 1.0;            ///< ResourceClaim::amount
@@ -79,29 +81,46 @@ class AttentionPolicy {
                      bool* granted) const = 0;
 };
 
+/** A saliency: a function of a request's confidence (and its history). */
+typedef boost::function<double(const AttentionRequest&)> SaliencyFunction;
+
+/** The pair's confidence: the paper's saliency, and the default. */
+double confidenceSaliency(const AttentionRequest& request);
+
 /**
- * A saliency that compares pairs evaluated a different number of times:
- * the mean confidence change per evaluation, confidence / evaluations
+ * The mean confidence change per evaluation, confidence / evaluations
  * (CoreOptions::initialConfidence should be 0). A pair never evaluated
  * since its last reset is maximally salient (+infinity), so that every
  * requester is tried once before the policy settles on the best. Use it
- * when confidence changes are never negative (the Macarena confidence
- * function): with plain sums, the pairs attended first would stay ahead
- * merely because they were evaluated more often.
+ * when confidence changes are never negative: with plain sums, the pairs
+ * attended first would stay ahead merely because they were evaluated more
+ * often.
  */
 double meanConfidenceSaliency(const AttentionRequest& request);
 
 /**
+ * The confidence change of the pair's last evaluation (+infinity if none
+ * since its last reset): how well the pair explains the world now, rather
+ * than on average since the reset, so that a pair whose behaviour has
+ * begun stands out at its next evaluation.
+ */
+double recentConfidenceSaliency(const AttentionRequest& request);
+
+/**
  * Grants each resource to its k most salient requesters (k per resource;
- * resources not listed get the default k). k at least the number of
- * requesters means nobody is skipped, and every result is bit-identical to
- * a Core without attention.
+ * resources not listed get the default k). Of the k places, @p explore go
+ * instead to the requesters idle for longest among the others, in turn:
+ * what the most salient do not explain is still looked at now and then
+ * (exploration), so that a skipped pair whose behaviour begins is noticed.
+ * k at least the number of requesters means nobody is skipped, and every
+ * result is bit-identical to a Core without attention.
  */
 class TopKAttention : public AttentionPolicy {
  public:
-  /** @param mean use meanConfidenceSaliency() instead of the raw confidence */
-  explicit TopKAttention(std::size_t k, bool mean = false);
-  /** Sets k for one resource. */
+  /** @throws UsageError if @p saliency is empty or @p explore > @p k */
+  explicit TopKAttention(std::size_t k, const SaliencyFunction& saliency = &confidenceSaliency,
+                         std::size_t explore = 0);
+  /** Sets k for one resource. @throws UsageError if @p k < the exploration places */
   TopKAttention& set(const std::string& resource, std::size_t k);
   std::size_t k(const std::string& resource) const;
 
@@ -111,7 +130,8 @@ class TopKAttention : public AttentionPolicy {
 
  private:
   std::size_t k_;
-  bool mean_;
+  SaliencyFunction saliency_;
+  std::size_t explore_;
   std::map<std::string, std::size_t> perResource_;
 };
 
@@ -123,7 +143,8 @@ class TopKAttention : public AttentionPolicy {
  */
 class BudgetAttention : public AttentionPolicy {
  public:
-  explicit BudgetAttention(double budget, bool mean = false);
+  /** @throws UsageError if @p saliency is empty */
+  explicit BudgetAttention(double budget, const SaliencyFunction& saliency = &confidenceSaliency);
   BudgetAttention& set(const std::string& resource, double budget);
   double budget(const std::string& resource) const;
 
@@ -133,7 +154,7 @@ class BudgetAttention : public AttentionPolicy {
 
  private:
   double budget_;
-  bool mean_;
+  SaliencyFunction saliency_;
   std::map<std::string, double> perResource_;
 };
 

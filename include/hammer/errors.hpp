@@ -14,6 +14,7 @@
  *           PredictionError        a prediction lacks a subscribed aspect
  *           NonFiniteConfidenceError
  *         ParseError               malformed recording or label file
+ *         ExecutionError           a body could not carry out a pair's Signals
  *
  * Every error carries its context as fields as well as in what(), so that
  * programs can react to it without parsing messages.
@@ -148,6 +149,24 @@ class ParseError : public Error {
   std::size_t line_;
   std::size_t column_;
   std::string reason_;
+};
+
+/** A body (body.hpp) refused or failed to carry out the Signals of a pair. */
+class ExecutionError : public Error {
+ public:
+  ExecutionError(const std::string& pair, const std::string& message,
+                 std::exception_ptr original = std::exception_ptr());
+  /** Name of the pair whose Signals were executed. */
+  const std::string& pair() const { return pair_; }
+  /** The message of the original exception. */
+  const std::string& message() const { return message_; }
+  /** The exception the body threw, if any. */
+  const std::exception_ptr& original() const { return original_; }
+
+ private:
+  std::string pair_;
+  std::string message_;
+  std::exception_ptr original_;
 };
 
 }  // namespace HAMMER

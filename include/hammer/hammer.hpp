@@ -6,6 +6,7 @@
 
 #include <hammer/aspect_key.hpp>
 #include <hammer/attention.hpp>
+#include <hammer/body.hpp>
 #include <hammer/confidence.hpp>
 #include <hammer/core.hpp>
 #include <hammer/errors.hpp>

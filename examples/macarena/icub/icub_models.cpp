@@ -5,6 +5,8 @@
 #include <hammer/errors.hpp>
 #include <hammer/skeleton/angles.hpp>
 
+#include "macarena/icub/icub_imitation.hpp"
+
 namespace HAMMER {
 namespace macarena {
 namespace icub {
@@ -73,8 +75,9 @@ State::KPtr IcubForwardModel::execute(const Signals::KPtr& signals) {
   return prediction;
 }
 
-Interpreter::Ptr restingInterpreter() {
-  return Interpreter::simulated(poseJoints(Arm::Left, Pose::Resting), poseJoints(Arm::Right, Pose::Resting));
+Interpreter::Ptr restingInterpreter(const HAMMER::icub::InterpreterOptions& options) {
+  return Interpreter::simulated(poseJoints(Arm::Left, Pose::Resting), poseJoints(Arm::Right, Pose::Resting),
+                                options);
 }
 
 IcubRobot::IcubRobot(const IcubRobotOptions& options) : IcubRobot(restingInterpreter(), options) {}
@@ -88,11 +91,16 @@ void IcubRobot::registerPosePairs(Core& core) {
   for (Arm arm : kArms) {
     PairOptions pairOptions;
     pairOptions.exclusionGroup = exclusionGroup(arm);
+    pairOptions.resources = {exclusionGroup(arm)};
     for (Pose pose : kPoses) {
       core.registerPair(boost::make_shared<IcubPoseInverseModel>(arm, pose, options_.moveDuration), forward_,
                         pairOptions);
     }
   }
+}
+
+std::unique_ptr<ImitationBody> IcubRobot::imitationBody(std::ostream& out) {
+  return std::unique_ptr<ImitationBody>(new IcubImitationBody(restingInterpreter(options_.bodySettle), &out));
 }
 
 }  // namespace icub

@@ -22,7 +22,9 @@
  * Mutual exclusion is declared, not coded: the five pairs of an arm share
  * the exclusion group "icub.left_arm" (or "icub.right_arm"), so the Core
  * runs them one after the other while the other arm's five run
- * concurrently. The models hold no lock.
+ * concurrently. The models hold no lock. Each pair also claims its arm as a
+ * resource of the same name, so that attention (Core::setAttention) can
+ * give an arm to its most likely poses only.
  */
 
 #include <string>
@@ -125,12 +127,15 @@ class IcubForwardModel : public ForwardModel {
 };
 
 /** Interpreter::simulated() with both arms resting (poseJoints(arm, Pose::Resting)). */
-Interpreter::Ptr restingInterpreter();
+Interpreter::Ptr restingInterpreter(
+    const HAMMER::icub::InterpreterOptions& options = HAMMER::icub::InterpreterOptions());
 
 /** Settings of IcubRobot. */
 struct IcubRobotOptions {
   double moveDuration = 1.0;  ///< PositionInstruction::duration of the pose moves
   IcubForwardOptions forward;
+  /** How the imitation body waits after each instruction (the paper's iCub: a fixed 4 s). */
+  HAMMER::icub::InterpreterOptions bodySettle;
 };
 
 /**
@@ -147,6 +152,11 @@ class IcubRobot : public RobotPairs {
 
   std::string name() const override { return "iCub"; }
   void registerPosePairs(Core& core) override;
+  /**
+   * An IcubImitationBody on a second simulated iCub (restingInterpreter()
+   * with IcubRobotOptions::bodySettle), writing the measured joints to @p out.
+   */
+  std::unique_ptr<ImitationBody> imitationBody(std::ostream& out) override;
 
   const Interpreter::Ptr& interpreter() const { return interpreter_; }
   /** The shared forward model (created by the constructor). */

@@ -4,6 +4,8 @@
 
 #include <hammer/skeleton/angles.hpp>
 
+#include "macarena/nao/nao_trajectory.hpp"
+
 namespace HAMMER {
 namespace macarena {
 namespace nao {
@@ -70,6 +72,10 @@ void NaoRobot::registerPosePairs(Core& core) {
                         boost::make_shared<NaoArmForwardModel>(arm));
     }
   }
+}
+
+std::unique_ptr<ImitationBody> NaoRobot::imitationBody(std::ostream& out) {
+  return std::unique_ptr<ImitationBody>(new NaoTrajectoryBody(out));
 }
 
 }  // namespace nao

@@ -87,6 +87,8 @@ class NaoRobot : public RobotPairs {
  public:
   std::string name() const override { return "Nao"; }
   void registerPosePairs(Core& core) override;
+  /** A NaoTrajectoryBody writing to @p out. */
+  std::unique_ptr<ImitationBody> imitationBody(std::ostream& out) override;
 };
 
 }  // namespace nao
