@@ -61,6 +61,10 @@ int main(int argc, char** argv) {
     std::cerr << e.what() << "\n" << usage(argv[0]);
     return 2;
   }
+  if (options.help) {
+    std::cout << usage(argv[0]);
+    return 0;
+  }
   try {
     icub::IcubRobot robot;
     // With the trajectory on standard output, the report goes to stderr.

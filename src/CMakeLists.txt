@@ -3,6 +3,7 @@ add_library(hammer
   aspect_key.cpp
   attention.cpp
   body.cpp
+  child_reset.cpp
   core.cpp
   dictionary.cpp
   errors.cpp

@@ -19,11 +19,15 @@ std::size_t Registry::add(const InverseModel::Ptr& inverse, const ForwardModel::
   const std::string& name = inverse->name();
   if (!forward) throw RegistrationError(name, "the forward model is null");
   if (byName_.count(name) != 0) throw RegistrationError(name, "a pair of that name is registered");
+  if (!std::isfinite(options.decay))
+    throw RegistrationError(name, "PairOptions::decay must be finite, not " + std::to_string(options.decay));
 
   PairSpec spec;
   spec.name = name;
   spec.inverse = inverse;
   spec.forward = forward;
+  spec.decay = options.decay;
+  spec.dependencyConfidences = options.dependencyConfidences;
   if (options.confidence) spec.confidence = boost::make_shared<const ConfidenceFunction>(options.confidence);
   std::vector<std::string> claimed;
   for (const ResourceClaim& claim : options.resources) {
@@ -143,6 +147,8 @@ Schedule::Schedule(const Registry& registry) : id_(nextScheduleId()) {
           pairs_.push_back(registry.pair(i));
           PairSpec& placed = pairs_.back();
           if (!placed.confidence) placed.confidence = registry.coreWideConfidence();
+          if (placed.dependencyConfidences == DependencyConfidences::PreviousStep && !placed.dependencies.empty())
+            readsPrevious_ = true;
         }
         if (pass == 0) {
           levels_[l].units.push_back(Unit{begin, pairs_.size()});

@@ -37,6 +37,8 @@ struct PairSpec {
    * copied, so that a stateful function object stays one object.
    */
   SharedConfidenceFunction confidence;
+  double decay = 1.0;  // PairOptions::decay
+  DependencyConfidences dependencyConfidences = DependencyConfidences::ThisStep;
   std::vector<std::uint32_t> subscriptions;  // aspect ids
   std::vector<std::size_t> dependencies;     // registration indices of pairs
   std::size_t index = 0;                     // registration order
@@ -59,7 +61,8 @@ class Registry {
  public:
   /**
    * Checks and adds a pair; returns its index.
-   * @throws RegistrationError on a null model, a duplicate name or an unknown dependency
+   * @throws RegistrationError on a null model, a duplicate name, an unknown
+   * dependency or a decay that is not finite
    */
   std::size_t add(const InverseModel::Ptr& inverse, const ForwardModel::Ptr& forward,
                   const PairOptions& options);
@@ -151,6 +154,8 @@ class Schedule {
   const AttentionPolicy::Ptr& attention() const { return attention_; }
   /** Lanes a level needs at most (its blocking units). */
   std::size_t lanes() const { return lanes_; }
+  /** True if a pair with dependencies reads their confidences of the previous step. */
+  bool readsPreviousConfidences() const { return readsPrevious_; }
 
  private:
   std::uint64_t id_ = 0;
@@ -160,6 +165,7 @@ class Schedule {
   std::vector<ResourcePlan> resources_;
   AttentionPolicy::Ptr attention_;
   std::size_t lanes_ = 0;
+  bool readsPrevious_ = false;
 };
 
 }  // namespace detail

@@ -146,7 +146,15 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
   DanceOptions danceOptions;
   danceOptions.interval = options.interval;
   danceOptions.fsm = options.fsm;
+  // The runner only reads. The plot wants each frame's confidences as the
+  // step left them, before the dance model's reset: an observer added
+  // before the dance model's runs first and takes them (by index, no map).
+  std::vector<double> stepConfidences;
+  Core* const stepped = core.get();
+  core->addStepObserver(
+      [&stepConfidences, stepped](const StepInfo&) { stepped->confidences(stepConfidences); });
   const DanceModel::Ptr dance = DanceModel::registerWith(*core, danceOptions);
+  const StringVector pairNames = core->pairs();
   if (options.attention > 0) core->setAttention(macarenaAttention(options.attention));
   countPoseRuns(*core, result);
 
@@ -175,7 +183,6 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
   }
 
   ConfidencePlot plot(robot.name() + " - " + options.recording);
-  IntervalDecider decider(options.interval);
   LabelCounts counts;
   std::vector<double> times;
   skeleton::Skeleton frame;
@@ -206,12 +213,14 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
     }
     core->step(state);
     ++result.frames;
-    const ConfidenceMap confidences = core->confidences();
+    ConfidenceMap confidences;
+    for (std::size_t i = 0; i < pairNames.size(); ++i) confidences.emplace(pairNames[i], stepConfidences[i]);
     plot.addFrame(confidences);
 
-    IntervalDecision decision;
-    if (!decider.add(confidences, decision)) continue;
-    core->resetConfidences();
+    // The dance model decides at most once per step (on an interval's last frame).
+    const std::vector<IntervalDecision> decided = dance->decisionsSince(result.intervals.size());
+    if (decided.empty()) continue;
+    const IntervalDecision& decision = decided.front();
     plot.addDecision(decision);
 
     IntervalResult interval;
@@ -342,6 +351,8 @@ MacarenaOptions parseArguments(int argc, const char* const* argv, const std::str
       if (options.imitate.empty()) throw UsageError("--imitate expects a file name or -");
     } else if (arg == "--attention") {
       options.attention = parseCount(arg, value(), 1);
+    } else if (arg == "--help" || arg == "-h") {
+      options.help = true;
     } else if (!arg.empty() && arg[0] == '-') {
       throw UsageError("unknown option " + arg);
     } else if (!haveRecording) {
@@ -357,7 +368,7 @@ MacarenaOptions parseArguments(int argc, const char* const* argv, const std::str
 std::string usage(const std::string& program) {
   return "usage: " + program +
          " [recording] [--threads N] [--svg out.svg] [--interval N] [--quiet]\n"
-         "         [--imitate FILE|-] [--attention K]\n"
+         "         [--imitate FILE|-] [--attention K] [--help]\n"
          "  recording   skeleton recording (own CSV, MSRC-12 or PRECOG);\n"
          "              default: " +
          defaultRecordingPath() +
@@ -370,7 +381,10 @@ std::string usage(const std::string& program) {
          "              to the robot's body, which writes its trajectory (CSV) to\n"
          "              FILE ('-': standard output; the report then goes to stderr)\n"
          "  --attention each arm goes to its K most salient pose pairs each step\n"
-         "              (default: attention off, all five run)\n";
+         "              (default: attention off, all five run)\n"
+         "  --help      print this text and exit\n"
+         "exit status: 0 on success, 1 if the recording cannot be read or a model fails, 2 on a bad\n"
+         "command line\n";
 }
 
 AttentionPolicy::Ptr macarenaAttention(std::size_t k) {
