@@ -60,6 +60,10 @@ if(TARGET hammer_macarena)
   add_dependencies(test_recording_generator hammer_generate_recording)
   hammer_add_test(test_icub SOURCES test_icub.cpp
     LIBS hammer_macarena_icub LABELS "macarena;concurrency")
+  hammer_add_test(test_icub_library SOURCES test_icub_library.cpp
+    LIBS hammer_icub LABELS macarena)
+  hammer_add_test(test_icub_imitation SOURCES test_icub_imitation.cpp
+    LIBS hammer_macarena_icub hammer_macarena_nao LABELS "macarena;concurrency")
   hammer_add_test(test_icub_macarena SOURCES test_icub_macarena.cpp
     LIBS hammer_macarena_icub LABELS "macarena;concurrency")
   foreach(program IN ITEMS hammer_nao_macarena hammer_icub_macarena)

@@ -19,7 +19,7 @@
 using namespace HAMMER;
 using namespace HAMMER::macarena;
 using namespace HAMMER::macarena::icub;
-using namespace HAMMER::icub;
+using namespace HAMMER::robots::icub;
 using skeleton::Vector3;
 
 namespace {

@@ -5,6 +5,7 @@
 #include <hammer/errors.hpp>
 
 namespace HAMMER {
+namespace robots {
 namespace icub {
 
 namespace {
@@ -57,4 +58,5 @@ Signals::Ptr makeSignals(const VelocityInstruction& instruction) {
 }
 
 }  // namespace icub
+}  // namespace robots
 }  // namespace HAMMER

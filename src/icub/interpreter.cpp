@@ -7,6 +7,7 @@
 #include <hammer/errors.hpp>
 
 namespace HAMMER {
+namespace robots {
 namespace icub {
 
 namespace {
@@ -297,4 +298,5 @@ bool Interpreter::waitMotionDone(Part arm, double timeout) {
 EncoderReading Interpreter::encoders(Part arm) { return backend(arm).encoders(); }
 
 }  // namespace icub
+}  // namespace robots
 }  // namespace HAMMER

@@ -12,8 +12,8 @@ namespace HAMMER {
 namespace macarena {
 namespace icub {
 
-using HAMMER::icub::kPositionInstruction;
-using HAMMER::icub::kVelocityInstruction;
+using HAMMER::robots::icub::kPositionInstruction;
+using HAMMER::robots::icub::kVelocityInstruction;
 
 IcubImitationBody::IcubImitationBody(const Interpreter::Ptr& body, std::ostream* out)
     : body_(body), out_(out) {
@@ -26,7 +26,7 @@ std::string IcubImitationBody::header() {
   std::string h = "time";
   for (Arm arm : kArms) {
     for (std::size_t j = 0; j < kArmJoints; ++j)
-      h += std::string(",") + HAMMER::icub::partName(part(arm)) + "." + armJointName(j);
+      h += std::string(",") + HAMMER::robots::icub::partName(part(arm)) + "." + armJointName(j);
   }
   return h;
 }
@@ -45,7 +45,7 @@ void IcubImitationBody::send(const std::string& /*pair*/, const Signals& signals
     body_->execute(*velocity);
   }
   if (!body_->settle(moved)) {
-    throw Error(std::string("the body's ") + HAMMER::icub::partName(moved) + " did not settle");
+    throw Error(std::string("the body's ") + HAMMER::robots::icub::partName(moved) + " did not settle");
   }
   const std::size_t a = armOf(moved) == Arm::Left ? 0 : 1;
   readings_[a] = body_->encoders(moved);
@@ -64,7 +64,7 @@ void IcubImitationBody::decided(double time) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.6f", time);
   *out_ << buffer;
-  for (const HAMMER::icub::EncoderReading& r : readings_) {
+  for (const HAMMER::robots::icub::EncoderReading& r : readings_) {
     for (double q : r.positions) {
       std::snprintf(buffer, sizeof buffer, ",%.6f", q);
       *out_ << buffer;

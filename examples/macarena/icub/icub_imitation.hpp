@@ -37,7 +37,7 @@ namespace icub {
 class IcubImitationBody : public ImitationBody {
  public:
   /** @param out where to write the measured trajectory (may be null); must outlive the body */
-  IcubImitationBody(const HAMMER::icub::Interpreter::Ptr& body, std::ostream* out);
+  IcubImitationBody(const HAMMER::robots::icub::Interpreter::Ptr& body, std::ostream* out);
 
   /** The header row (no newline). */
   static std::string header();
@@ -46,9 +46,11 @@ class IcubImitationBody : public ImitationBody {
   void finish() override;
   bool measuredAngles(Arm arm, std::array<double, 3>& angles) const override;
 
-  const HAMMER::icub::Interpreter::Ptr& interpreter() const { return body_; }
+  const HAMMER::robots::icub::Interpreter::Ptr& interpreter() const { return body_; }
   /** The encoders of @p arm read after its last instruction. */
-  const HAMMER::icub::EncoderReading& reading(Arm arm) const { return readings_[arm == Arm::Left ? 0 : 1]; }
+  const HAMMER::robots::icub::EncoderReading& reading(Arm arm) const {
+    return readings_[arm == Arm::Left ? 0 : 1];
+  }
 
  protected:
   /**
@@ -58,9 +60,9 @@ class IcubImitationBody : public ImitationBody {
   void send(const std::string& pair, const Signals& signals) override;
 
  private:
-  HAMMER::icub::Interpreter::Ptr body_;
+  HAMMER::robots::icub::Interpreter::Ptr body_;
   std::ostream* out_;
-  std::array<HAMMER::icub::EncoderReading, 2> readings_;
+  std::array<HAMMER::robots::icub::EncoderReading, 2> readings_;
   std::array<bool, 2> measured_{{false, false}};
 };
 

@@ -40,11 +40,11 @@ namespace macarena {
 namespace icub {
 
 // The joints, their limits and names are the hammer::icub library's.
-using HAMMER::icub::armJointName;
-using HAMMER::icub::JointLimits;
-using HAMMER::icub::JointVector;
-using HAMMER::icub::kArmJoints;
-using HAMMER::icub::Part;
+using HAMMER::robots::icub::armJointName;
+using HAMMER::robots::icub::JointLimits;
+using HAMMER::robots::icub::JointVector;
+using HAMMER::robots::icub::kArmJoints;
+using HAMMER::robots::icub::Part;
 
 /**
  * The joints the Macarena poses use: shoulder pitch, roll, yaw and elbow

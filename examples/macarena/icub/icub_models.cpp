@@ -30,8 +30,8 @@ IcubForwardModel::IcubForwardModel(const Interpreter::Ptr& interpreter, const Ic
     : ForwardModel("icub_arms"),
       interpreter_(interpreter),
       options_(options),
-      position_(HAMMER::icub::kPositionInstruction),
-      velocity_(HAMMER::icub::kVelocityInstruction) {
+      position_(HAMMER::robots::icub::kPositionInstruction),
+      velocity_(HAMMER::robots::icub::kVelocityInstruction) {
   if (!interpreter_) throw UsageError("IcubForwardModel: null interpreter");
 }
 
@@ -48,7 +48,8 @@ State::KPtr IcubForwardModel::execute(const Signals::KPtr& signals) {
   const auto* velocity = signals->find<VelocityInstruction>(velocity_);
   if ((position == nullptr) == (velocity == nullptr)) {
     throw UsageError(std::string("IcubForwardModel: Signals must hold exactly one of ") +
-                     HAMMER::icub::kPositionInstruction + " and " + HAMMER::icub::kVelocityInstruction);
+                     HAMMER::robots::icub::kPositionInstruction + " and " +
+                     HAMMER::robots::icub::kVelocityInstruction);
   }
   const Part moved = position != nullptr ? position->arm : velocity->arm;
   const Arm arm = armOf(moved);
@@ -60,7 +61,7 @@ State::KPtr IcubForwardModel::execute(const Signals::KPtr& signals) {
   // The motion always runs to its end before the encoders are read: the
   // prediction is where the instruction takes the arm, whichever pair of the
   // arm ran before.
-  const bool fixed = interpreter_->options().settle == HAMMER::icub::SettleMode::FixedWait;
+  const bool fixed = interpreter_->options().settle == HAMMER::robots::icub::SettleMode::FixedWait;
   const bool settled =
       fixed ? interpreter_->settle(moved) : interpreter_->waitMotionDone(moved, options_.settleTimeout);
   if (!settled) {
@@ -75,7 +76,7 @@ State::KPtr IcubForwardModel::execute(const Signals::KPtr& signals) {
   return prediction;
 }
 
-Interpreter::Ptr restingInterpreter(const HAMMER::icub::InterpreterOptions& options) {
+Interpreter::Ptr restingInterpreter(const HAMMER::robots::icub::InterpreterOptions& options) {
   return Interpreter::simulated(poseJoints(Arm::Left, Pose::Resting), poseJoints(Arm::Right, Pose::Resting),
                                 options);
 }

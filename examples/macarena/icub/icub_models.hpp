@@ -44,10 +44,10 @@ namespace HAMMER {
 namespace macarena {
 namespace icub {
 
-using HAMMER::icub::EncoderReading;
-using HAMMER::icub::Interpreter;
-using HAMMER::icub::PositionInstruction;
-using HAMMER::icub::VelocityInstruction;
+using HAMMER::robots::icub::EncoderReading;
+using HAMMER::robots::icub::Interpreter;
+using HAMMER::robots::icub::PositionInstruction;
+using HAMMER::robots::icub::VelocityInstruction;
 
 /** The exclusion group of the pairs that move @p arm: "icub.left_arm" or "icub.right_arm". */
 const char* exclusionGroup(Arm arm);
@@ -128,14 +128,14 @@ class IcubForwardModel : public ForwardModel {
 
 /** Interpreter::simulated() with both arms resting (poseJoints(arm, Pose::Resting)). */
 Interpreter::Ptr restingInterpreter(
-    const HAMMER::icub::InterpreterOptions& options = HAMMER::icub::InterpreterOptions());
+    const HAMMER::robots::icub::InterpreterOptions& options = HAMMER::robots::icub::InterpreterOptions());
 
 /** Settings of IcubRobot. */
 struct IcubRobotOptions {
   double moveDuration = 1.0;  ///< PositionInstruction::duration of the pose moves
   IcubForwardOptions forward;
   /** How the imitation body waits after each instruction (the paper's iCub: a fixed 4 s). */
-  HAMMER::icub::InterpreterOptions bodySettle;
+  HAMMER::robots::icub::InterpreterOptions bodySettle;
 };
 
 /**

@@ -26,6 +26,7 @@
 #include <hammer/state.hpp>
 
 namespace HAMMER {
+namespace robots {
 namespace icub {
 
 /** An arm part of the robot (YARP names "left_arm" and "right_arm"). */
@@ -105,4 +106,5 @@ Signals::Ptr makeSignals(const PositionInstruction& instruction);
 Signals::Ptr makeSignals(const VelocityInstruction& instruction);
 
 }  // namespace icub
+}  // namespace robots
 }  // namespace HAMMER

@@ -22,6 +22,7 @@
 #include <hammer/icub/instructions.hpp>
 
 namespace HAMMER {
+namespace robots {
 namespace icub {
 
 /** What the encoders of one arm report at one instant. */
@@ -216,4 +217,5 @@ class Interpreter {
 };
 
 }  // namespace icub
+}  // namespace robots
 }  // namespace HAMMER
