@@ -20,3 +20,7 @@ target_compile_definitions(bench_readers PRIVATE HAMMER_SHARED_DATA_DIR="${HAMME
 foreach(bench IN ITEMS bench_core bench_latency bench_readers)
   target_compile_options(${bench} PRIVATE ${hammer_bench_options})
 endforeach()
+# The cost of attention per step (docs/attention.md).
+add_executable(bench_attention bench_attention.cpp)
+target_link_libraries(bench_attention PRIVATE hammer benchmark::benchmark hammer_build_flags)
+target_compile_options(bench_attention PRIVATE ${hammer_bench_options})
