@@ -23,6 +23,7 @@
 //                        macarena_dance   (FSM over (left pose, right pose))
 //
 // Run:  hammer_icub_macarena [recording] [--threads N] [--svg out.svg] [--interval 15]
+//                            [--imitate FILE|-] [--attention K]
 // Default recording: examples/data/macarena_synthetic.csv (synthetic).
 //
 // Expected output (on the shipped recording; docs/icub.md has the figures):
@@ -41,8 +42,14 @@
 //       >>> Macarena #1 detected: frames 30-329 (1.00-10.97 s), intervals 2-21
 //       ...
 //     1446 frames, 96 intervals (last 6 frames not decided)
-//     pose accuracy over 96 labelled intervals: left 95.8 % (92/96), right 96.9 % (93/96), both arms 92.7 %
-//     (89/96), pose 96.4 % Macarena performances detected: 3 (the recording contains 3)
+//     pose accuracy over 96 labelled intervals: left 95.8 % (92/96), right 96.9 % (93/96),
+//       both arms 92.7 % (89/96), pose 96.4 %                    (printed on one line)
+//     Macarena performances detected: 3 (the recording contains 3)
+//
+// With --attention 2 each arm rehearses only two poses per step (docs/attention.md):
+// the same accuracy, 60 % fewer arm motions. With --imitate FILE a second
+// simulated iCub performs each decision and FILE gets its measured joints
+// (docs/execution.md).
 
 #include <exception>
 #include <iostream>

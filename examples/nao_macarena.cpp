@@ -17,6 +17,10 @@
 //                        macarena_dance   (FSM over (left pose, right pose))
 //
 // Run:  hammer_nao_macarena [recording] [--threads N] [--svg out.svg] [--interval 15]
+//                           [--imitate FILE|-]
+// With --imitate the winning pose of each arm is sent, after each decision,
+// to a NAOqi joint trajectory (CSV: time, LShoulderPitch, ..., RElbowRoll;
+// docs/execution.md).
 // Default recording: examples/data/macarena_synthetic.csv (synthetic).
 //
 // Expected output on the shipped recording (shortened; 96 interval lines in all):
