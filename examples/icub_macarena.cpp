@@ -51,34 +51,13 @@
 // simulated iCub performs each decision and FILE gets its measured joints
 // (docs/execution.md).
 
-#include <exception>
-#include <iostream>
-
-#include <hammer/errors.hpp>
+#include <memory>
 
 #include "macarena/icub/icub_models.hpp"
 #include "macarena/runner.hpp"
 
 int main(int argc, char** argv) {
   using namespace HAMMER::macarena;
-  MacarenaOptions options;
-  try {
-    options = parseArguments(argc, argv, defaultRecordingPath());
-  } catch (const HAMMER::UsageError& e) {
-    std::cerr << e.what() << "\n" << usage(argv[0]);
-    return 2;
-  }
-  if (options.help) {
-    std::cout << usage(argv[0]);
-    return 0;
-  }
-  try {
-    icub::IcubRobot robot;
-    // With the trajectory on standard output, the report goes to stderr.
-    runMacarena(options, robot, options.imitate == "-" ? std::cerr : std::cout);
-  } catch (const std::exception& e) {
-    std::cerr << "hammer_icub_macarena: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  return macarenaMain(argc, argv, "hammer_icub_macarena",
+                      [] { return std::unique_ptr<RobotPairs>(new icub::IcubRobot()); });
 }

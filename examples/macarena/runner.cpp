@@ -5,6 +5,7 @@
 #include <boost/make_shared.hpp>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <fstream>
 #include <iostream>
 #include <ostream>
@@ -363,6 +364,30 @@ MacarenaOptions parseArguments(int argc, const char* const* argv, const std::str
     }
   }
   return options;
+}
+
+int macarenaMain(int argc, const char* const* argv, const std::string& program,
+                 const std::function<std::unique_ptr<RobotPairs>()>& makeRobot) {
+  MacarenaOptions options;
+  try {
+    options = parseArguments(argc, argv, defaultRecordingPath());
+  } catch (const UsageError& e) {
+    std::cerr << e.what() << "\n" << usage(argv[0]);
+    return 2;
+  }
+  if (options.help) {
+    std::cout << usage(argv[0]);
+    return 0;
+  }
+  try {
+    const std::unique_ptr<RobotPairs> robot = makeRobot();
+    // With the imitation trajectory on standard output, the report goes to stderr.
+    runMacarena(options, *robot, options.imitate == "-" ? std::cerr : std::cout);
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
 }
 
 std::string usage(const std::string& program) {

@@ -13,18 +13,19 @@ namespace icub {
 
 const char* exclusionGroup(Arm arm) { return arm == Arm::Left ? "icub.left_arm" : "icub.right_arm"; }
 
-IcubPoseInverseModel::IcubPoseInverseModel(Arm arm, Pose pose, double duration)
-    : InverseModel(pairName(arm, pose), armAspects(arm)), arm_(arm), pose_(pose) {
-  instruction_.arm = part(arm);
-  instruction_.targets = poseJoints(arm, pose);
-  instruction_.duration = duration;
-  signals_ = makeSignals(instruction_);
+namespace {
+PositionInstruction poseInstruction(Arm arm, Pose pose, double duration) {
+  PositionInstruction instruction;
+  instruction.arm = part(arm);
+  instruction.targets = poseJoints(arm, pose);
+  instruction.duration = duration;
+  return instruction;
 }
+}  // namespace
 
-Signals::KPtr IcubPoseInverseModel::execute(const State::KPtr& /*current*/, const State::KPtr& /*target*/,
-                                            const ConfidenceMap& /*dependencies*/) {
-  return signals_;
-}
+IcubPoseInverseModel::IcubPoseInverseModel(Arm arm, Pose pose, double duration)
+    : PoseInverseModel(arm, pose, makeSignals(poseInstruction(arm, pose, duration))),
+      instruction_(poseInstruction(arm, pose, duration)) {}
 
 IcubForwardModel::IcubForwardModel(const Interpreter::Ptr& interpreter, const IcubForwardOptions& options)
     : ForwardModel("icub_arms"),
@@ -38,9 +39,7 @@ IcubForwardModel::IcubForwardModel(const Interpreter::Ptr& interpreter, const Ic
 std::array<double, 3> IcubForwardModel::armAnglesAt(Arm arm, const JointVector& q) {
   // The other arm hangs at its resting joints; it does not enter this arm's angles.
   const Arm other = arm == Arm::Left ? Arm::Right : Arm::Left;
-  const JointVector& resting = poseJoints(other, Pose::Resting);
-  const skeleton::ArmAngles all = arm == Arm::Left ? robotArmAngles(q, resting) : robotArmAngles(resting, q);
-  return armAngles(all, arm);
+  return armAnglesBeside(arm, q, poseJoints(other, Pose::Resting), robotArmAngles);
 }
 
 State::KPtr IcubForwardModel::execute(const Signals::KPtr& signals) {

@@ -1,5 +1,6 @@
 #include "macarena/nao/nao_trajectory.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <ostream>
 
@@ -12,6 +13,7 @@ namespace nao {
 namespace {
 
 std::string number(double v) {
+  if (std::fabs(v) < 5e-7) v = 0.0;  // no "-0.000000" in the file
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.6f", v);
   return buffer;
