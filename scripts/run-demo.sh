@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: builds HAMMER if needed and runs the Nao Macarena example on
 # the recording shipped in the repository. Extra arguments go to the example
-# (e.g. --threads 2, or another recording).
+# (e.g. --threads 2, or another recording; --imitate out/nao_trajectory.csv
+# writes the Nao joint trajectory of the decisions, docs/execution.md).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$root/scripts/deps.sh"
