@@ -24,6 +24,7 @@ option(HAMMER_BUILD_EXAMPLES "Build the examples (Macarena, Nao, iCub)" ${HAMMER
 option(HAMMER_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${HAMMER_TOP_LEVEL})
 option(HAMMER_BUILD_TOOLS "Build the evaluation tool (hammer-eval)" ${HAMMER_TOP_LEVEL})
 option(HAMMER_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+option(HAMMER_BUILD_LIVE "Build hammer::live and hammer-live (streams, UDP, one model bank per body)" ON)
 option(HAMMER_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 # The Python module `hammer` (python/): on by default when pybind11 and Python 3 are found.
 include(python/detect.cmake)

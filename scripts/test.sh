@@ -5,17 +5,23 @@
 #
 #   scripts/test.sh              everything
 #   HAMMER_STAGES="unit" scripts/test.sh     only some stages:
-#                                unit sanitize fuzz bench eval
+#                                lint unit sanitize fuzz bench eval
 #   HAMMER_DATA_DIR=<dir>        the real recordings (default ../shared/data)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$root/scripts/deps.sh"
-stages="${HAMMER_STAGES:-sanitize fuzz bench eval unit}"
+stages="${HAMMER_STAGES:-lint sanitize fuzz bench eval unit}"
 has_stage() { [[ " $stages " == *" $1 "* ]]; }
 
 packages=("${HAMMER_BUILD_PACKAGES[@]}")
 if has_stage sanitize || has_stage fuzz; then packages+=("${HAMMER_CHECK_PACKAGES[@]}"); fi
+if has_stage lint; then packages+=("${HAMMER_LINT_PACKAGES[@]}"); fi
 hammer_ensure_packages "${packages[@]}"
+
+if has_stage lint; then
+  echo "== lint (clang-format, clang-tidy; any finding fails)"
+  bash "$root/scripts/lint.sh"
+fi
 
 jobs="$(nproc)"
 build="$root/build"
@@ -42,8 +48,18 @@ if has_stage eval; then
   data="${HAMMER_DATA_DIR:-$root/../shared/data}"
   if [ -d "$data" ]; then
     echo "== evaluation on the development recordings"
-    "$build/hammer-eval" "$data/msrc12" --json "$build/eval-msrc12.json" --svg "$build/eval-msrc12.svg"
-    "$build/hammer-eval" "$data/precog2016" --json "$build/eval-precog2016.json"
+    # The development figures: leave-one-subject-out (docs/evaluation.md).
+    "$build/hammer-eval" "$data/msrc12" --cross-validate subject --threads "$jobs" \
+      --json "$build/eval-cv-msrc12.json"
+    "$build/hammer-eval" "$data/precog2016" --cross-validate subject --threads "$jobs" \
+      --json "$build/eval-cv-precog2016.json"
+    # Learning from demonstrations, and the learned pairs loaded back by hammer-eval.
+    "$build/hammer-train" "$data/msrc12" -o "$build/models-msrc12.txt"
+    "$build/hammer-train" "$data/precog2016" -o "$build/models-precog2016.txt"
+    "$build/hammer-eval" "$data/msrc12" --models "$build/models-msrc12.txt" \
+      --json "$build/eval-msrc12.json" --svg "$build/eval-msrc12.svg"
+    "$build/hammer-eval" "$data/precog2016" --models "$build/models-precog2016.txt" \
+      --json "$build/eval-precog2016.json"
   else
     echo "== evaluation skipped: no recordings at $data"
   fi

@@ -111,4 +111,7 @@ ExecutionError::ExecutionError(const std::string& pair, const std::string& messa
       message_(message),
       original_(std::move(original)) {}
 
+SourceError::SourceError(const std::string& source, const std::string& message)
+    : Error(source + ": " + message), source_(source), reason_(message) {}
+
 }  // namespace HAMMER

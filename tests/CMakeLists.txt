@@ -40,6 +40,7 @@ hammer_add_test(test_readers SOURCES test_readers.cpp LIBS hammer_skeleton LABEL
 hammer_add_test(test_writer SOURCES test_writer.cpp LIBS hammer_skeleton LABELS skeleton)
 hammer_add_test(test_angles SOURCES test_angles.cpp LIBS hammer_skeleton LABELS skeleton)
 hammer_add_test(test_features SOURCES test_features.cpp LIBS hammer_skeleton LABELS skeleton)
+hammer_add_test(test_learned SOURCES test_learned.cpp LIBS hammer_learned LABELS "learned;concurrency")
 
 # ---------------------------------------------- Macarena, Nao, iCub examples
 if(TARGET hammer_macarena)
@@ -81,6 +82,10 @@ if(TARGET hammer_gestures)
   hammer_add_test(test_eval_gestures SOURCES test_eval_gestures.cpp LIBS hammer_gestures LABELS eval)
   hammer_add_test(test_eval_development SOURCES test_eval_development.cpp LIBS hammer_gestures
     LABELS "eval;data")
+  # Cross-validation on the development data: about a minute of CPU.
+  set_tests_properties(test_eval_development PROPERTIES TIMEOUT 600)
+  add_test(NAME hammer_train_help COMMAND hammer-train --help)
+  set_tests_properties(hammer_train_help PROPERTIES LABELS eval PASS_REGULAR_EXPRESSION "usage: hammer-train")
 endif()
 
 # ----------------------------------------------------------- reliability
@@ -104,5 +109,49 @@ add_test(NAME package_consumer
     --build-generator ${CMAKE_GENERATOR}
     --build-options -DCMAKE_PREFIX_PATH=${hammer_stage} -DCMAKE_BUILD_TYPE=Release
     --test-command consumer)
+# The README's example, extracted from README.md and built as written.
+add_test(NAME readme_example
+  COMMAND ${CMAKE_CTEST_COMMAND}
+    --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/readme_example ${PROJECT_BINARY_DIR}/readme-example-build
+    --build-generator ${CMAKE_GENERATOR}
+    --build-options -DCMAKE_PREFIX_PATH=${hammer_stage} -DCMAKE_BUILD_TYPE=Release
+      -DHAMMER_README=${PROJECT_SOURCE_DIR}/README.md
+    --test-command readme_example)
 set_tests_properties(package_install PROPERTIES FIXTURES_SETUP hammer_package LABELS package)
-set_tests_properties(package_consumer PROPERTIES FIXTURES_REQUIRED hammer_package LABELS package)
+set_tests_properties(package_consumer readme_example PROPERTIES FIXTURES_REQUIRED hammer_package LABELS package)
+
+# ------------------------------------------------------------------ live
+if(TARGET hammer_live)
+  hammer_add_test(test_live SOURCES test_live.cpp LIBS hammer_live LABELS "live;concurrency")
+endif()
+if(TARGET hammer-live)
+  hammer_add_test(test_live_macarena SOURCES test_live_macarena.cpp LIBS hammer_live_macarena LABELS "live;macarena")
+  target_compile_definitions(test_live_macarena PRIVATE HAMMER_LIVE="$<TARGET_FILE:hammer-live>")
+  add_dependencies(test_live_macarena hammer-live)
+  # A short soak (6 simulated minutes, 4 people coming and going, under a
+  # second); the full hour is in docs/live.md.
+  if(HAMMER_SANITIZE)
+    # Sanitizers keep freed memory in quarantine, so resident memory says
+    # nothing there: the run checks the lifecycle (and the sanitizer the rest).
+    add_test(NAME live_soak COMMAND hammer_live_soak --minutes 2 --warmup-minutes 1 --max-growth-kib 1000000)
+  else()
+    add_test(NAME live_soak COMMAND hammer_live_soak --minutes 6 --warmup-minutes 2)
+  endif()
+  set_tests_properties(live_soak PROPERTIES LABELS "live;reliability")
+  add_test(NAME live_python_sender
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/live_python_sender.sh $<TARGET_FILE:hammer-live>
+      ${PROJECT_SOURCE_DIR}/tools/live/udp_sender.py ${PROJECT_SOURCE_DIR}/examples/data/macarena_synthetic.csv)
+  set_tests_properties(live_python_sender PROPERTIES LABELS live SKIP_RETURN_CODE 77)
+endif()
+
+# ------------------------------------------------------------ --help
+# Every program prints its usage and exits 0.
+foreach(program IN ITEMS hammer_hello hammer_nao_macarena hammer_icub_macarena hammer_generate_recording
+                         hammer-eval hammer_soak hammer-live hammer_live_soak)
+  if(TARGET ${program})
+    # Both the exit status (0) and the text: the shell fails if either does.
+    add_test(NAME help_${program}
+      COMMAND sh -c "out=$(\"$0\" --help) && printf '%s' \"$out\" | grep -q 'usage: '" $<TARGET_FILE:${program}>)
+    set_tests_properties(help_${program} PROPERTIES LABELS cli)
+  endif()
+endforeach()

@@ -212,14 +212,10 @@ TEST_P(CoreThreads, UsageErrors) {
   EXPECT_THROW(Core::make(CoreOptions{1, 0}), UsageError);
 }
 
-namespace {
-double fiveConfidence(const std::string&, const State&, const State&) { return 5.0; }
-}  // namespace
-
 TEST_P(CoreThreads, PerPairConfidenceFunctionOverrides) {
   Core::Ptr core = makeCore();
-  PairOptions options;
-  options.confidence = &fiveConfidence;
+  const PairOptions options{
+      "", ConfidenceFunction([](const std::string&, const State&, const State&) { return 5.0; })};
   registerTinyPair(*core, tinySpec(0), options);
   registerTinyPair(*core, tinySpec(1));
   core->setConfidenceFunction([](const std::string&, const State&, const State&) { return 1.0; });

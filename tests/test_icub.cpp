@@ -125,9 +125,9 @@ TEST(IcubKinematics, PoseJointsAreWithinLimitsAndReproduceTheReferenceAngles) {
         const std::array<double, 3> ref = armAngles(referenceAngles(other, other), arm);
         double s = 0;
         for (int i = 0; i < 3; ++i) {
-          s += 1 + MacarenaConfidence::reward(
-                       MacarenaConfidence::angleError(ref[i], got[i]),
-                       i == 2 ? conf.options().elbowThreshold : conf.options().otherThreshold);
+          s += MacarenaConfidence::reward(
+              MacarenaConfidence::angleError(ref[i], got[i]),
+              i == 2 ? conf.options().elbowThreshold : conf.options().otherThreshold);
         }
         if (other == pose)
           own = s;

@@ -19,37 +19,10 @@
 #include "macarena/dance.hpp"
 #include "macarena/imitation.hpp"
 #include "macarena/macarena.hpp"
+#include "macarena/recogniser.hpp"
 
 namespace HAMMER {
 namespace macarena {
-
-/**
- * A robot's pose pairs. An implementation registers ten pairs with the Core,
- * one per arm and pose, named pairName(arm, pose); the pairs of an arm
- * subscribe to armAspects(arm) and predict those three angles. Same-arm
- * pairs that share a body part declare it with PairOptions::exclusionGroup.
- *
- * Thread safety: runMacarena() calls registerPosePairs() once, on its own
- * thread, before the first step; the models it registers then run on the
- * Core's threads under the Core's rules (InverseModel, ForwardModel).
- */
-class RobotPairs {
- public:
-  virtual ~RobotPairs();
-  /** The robot's name, e.g. "Nao". */
-  virtual std::string name() const = 0;
-  /**
-   * Registers the ten pose pairs with @p core.
-   * @throws RegistrationError as Core::registerPair
-   */
-  virtual void registerPosePairs(Core& core) = 0;
-  /**
-   * The body that imitates the person (MacarenaOptions::imitate), writing
-   * what it does to @p out (which outlives it).
-   * @throws UsageError if the robot cannot imitate (the default)
-   */
-  virtual std::unique_ptr<ImitationBody> imitationBody(std::ostream& out);
-};
 
 /** Settings of runMacarena(). */
 struct MacarenaOptions {
@@ -60,11 +33,13 @@ struct MacarenaOptions {
    * to repay waking them (CoreOptions::inlineThreshold = 0); for tests.
    */
   bool alwaysParallel = false;
-  std::size_t interval = 15;     ///< frames per decision
+  double interval = 0.5;         ///< seconds per decision (15 frames at 30 Hz)
   std::string svgPath;           ///< where to write the plot; empty: no plot
   ConfidenceOptions confidence;  ///< thresholds of equation 2
   FsmOptions fsm;                ///< tolerance of the FSM
   bool printTimeline = true;     ///< print one line per interval
+  /** Keep every interval in MacarenaResult::intervals (per-interval memory; off for endless streams). */
+  bool keepIntervals = true;
   /**
    * Imitate: after each decision, send the winning pose pair of each arm to
    * the robot's body (RobotPairs::imitationBody), which writes its
@@ -77,7 +52,7 @@ struct MacarenaOptions {
    * off, every pair runs every step.
    */
   std::size_t attention = 0;
-  bool help = false;             ///< --help was given: print usage() and exit 0
+  bool help = false;  ///< --help was given: print usage() and exit 0
 };
 
 /** One interval as the runner saw it. */
@@ -119,7 +94,8 @@ struct MacarenaResult {
   std::string robot;
   std::size_t frames = 0;         ///< frames read (and stepped)
   std::size_t skippedFrames = 0;  ///< untracked frames the reader skipped
-  std::vector<IntervalResult> intervals;
+  std::size_t decided = 0;        ///< intervals decided
+  std::vector<IntervalResult> intervals;  ///< every decided interval (MacarenaOptions::keepIntervals)
   std::vector<DanceDetection> detections;
   Accuracy accuracy;
   bool labelled = false;          ///< the recording has left_pose/right_pose columns
@@ -131,13 +107,13 @@ struct MacarenaResult {
 };
 
 /**
- * Runs the Macarena example: reads @p options.recording frame by frame,
- * turns each frame into the six-angle State (skeleton::armAngleState),
- * steps a Core holding @p robot's ten pose pairs and the dance model
- * (which applies the interval rule and resets the pose pairs after each
- * decision), reads the confidences and the decisions, prints the timeline,
- * the detections and the accuracy to @p out, writes the SVG plot if asked,
- * and returns the measurements.
+ * Runs the Macarena example: reads @p options.recording frame by frame
+ * (a path, or "-" for stdin) and steps a MacarenaRecogniser holding
+ * @p robot's ten pose pairs and the dance model, which decides every
+ * @p options.interval seconds of frame time; prints the timeline, the
+ * detections and the accuracy to @p out, writes the SVG plot if asked, and
+ * returns the measurements. Memory per frame is constant: only the plot,
+ * when asked for, keeps per-frame values (bounded, see ConfidencePlot).
  *
  * Thread safety: each call builds its own Core and reader; calls with
  * different RobotPairs objects may run concurrently.
@@ -150,8 +126,8 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
 
 /**
  * Parses the command line shared by the examples:
- * `[recording] [--threads N] [--svg out.svg] [--interval N] [--quiet]
- * [--imitate FILE] [--attention K] [--help]`.
+ * `[recording|-] [--threads N] [--svg out.svg] [--interval SECONDS] [--quiet]
+ * [--imitate FILE|-] [--attention K] [--help]` (`--help` or `-h` sets MacarenaOptions::help).
  * @p defaultRecording is used when no recording is given.
  * @throws UsageError on an unknown option or a bad number
  */

@@ -107,7 +107,7 @@ struct PairOptions {
    * {"icub.left_arm", {"cpu", 2e4}}. Without an attention policy
    * (Core::setAttention) they are only recorded.
    */
-  std::vector<ResourceClaim> resources;
+  std::vector<ResourceClaim> resources{};
   /**
    * The pair's models block for long (a forward model that waits on a
    * robot for seconds). A blocking pair, or the exclusion group it belongs

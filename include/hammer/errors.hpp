@@ -15,6 +15,7 @@
  *           NonFiniteConfidenceError
  *         ParseError               malformed recording or label file
  *         ExecutionError           a body could not carry out a pair's Signals
+ *         SourceError              a live source cannot go on (socket, stream)
  *
  * Every error carries its context as fields as well as in what(), so that
  * programs can react to it without parsing messages.
@@ -167,6 +168,23 @@ class ExecutionError : public Error {
   std::string pair_;
   std::string message_;
   std::exception_ptr original_;
+};
+
+/**
+ * A live source (a socket, a stream) cannot go on: an address that cannot
+ * be bound, a read that fails. Malformed data is a ParseError instead.
+ */
+class SourceError : public Error {
+ public:
+  SourceError(const std::string& source, const std::string& message);
+  /** The source's name, e.g. "udp://127.0.0.1:7000". */
+  const std::string& source() const { return source_; }
+  /** The message without the source prefix. */
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string source_;
+  std::string reason_;
 };
 
 }  // namespace HAMMER

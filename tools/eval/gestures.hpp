@@ -12,7 +12,7 @@
  *     |        |        |        |        |        |          (G10 depends on it)
  *     +--------+--------+--------+--------+--------+-----------------+
  *                                      |
- *                confidences (leaky: x leak after every step)
+ *                confidences (PairOptions::decay = leak)
  *                                      |
  *      decision layer (firing level, dwell, hysteresis, refractory
  *                      period, above the rest pair)
@@ -46,10 +46,10 @@
  * fell below the re-arming level since its last event: hysteresis) and the
  * refractory period since its last event is over. So an instance fires once.
  *
- * After each step the decision layer multiplies every confidence by
- * `leak` (Core::setConfidence), so a confidence is an exponentially weighted
- * sum of the recent gains; the *evidence* of a pair is that sum times
- * (1 − leak), in [0, 1].
+ * Every pair's confidence decays by `leak` per step (PairOptions::decay:
+ * c ← leak·c + gain), so a confidence is an exponentially weighted sum of
+ * the recent gains; the *evidence* of a pair is that sum times (1 − leak),
+ * in [0, 1]. The decision layer only reads the confidences.
  */
 #include <cstddef>
 #include <memory>
@@ -93,11 +93,15 @@ struct GestureModel {
 
 /** Parameters of the decision layer. */
 struct DecisionOptions {
-  double leak = 0.8;                  ///< confidence multiplier after each step
-  double onLevel = 0.6;               ///< evidence at which an event fires
-  double offLevel = 0.35;             ///< evidence below which a pair may fire again (hysteresis)
-  double restMargin = 0.0;            ///< the firing pair must beat the rest pair by this much
-  std::size_t refractoryFrames = 30;  ///< frames after an event before the same gesture fires again
+  double leak = 0.8;        ///< confidence multiplier after each step
+  double onLevel = 0.6;     ///< evidence at which an event fires
+  double offLevel = 0.35;   ///< evidence below which a pair may fire again (hysteresis)
+  double restMargin = 0.0;  ///< the firing pair must beat the rest pair by this much
+  /**
+   * Seconds of frame time after an event before the same gesture fires
+   * again (frame timestamps, so that dropped frames do not shorten it).
+   */
+  double refractory = 1.0;
   /**
    * Frames the evidence must already have been at the firing level before
    * the event fires: the action point of a held pose comes after the pose
@@ -177,9 +181,10 @@ class Recogniser {
   std::vector<skeleton::Skeleton> history_;  // the last velocityFrames frames, oldest first
   std::vector<Event> newEvents_;
   std::vector<double> evidence_;
+  std::vector<double> confidences_;  // the Core's snapshot, by registration order
   // Per reported gesture (index into reportedGestures()): the decision state.
   std::vector<bool> armed_;
-  std::vector<std::size_t> lastEvent_;
+  std::vector<double> lastEvent_;  // frame time of each gesture's last event
   std::vector<bool> fired_;
   // Per pair.
   std::vector<std::size_t> slot_;   // its gesture's index into the vectors above
