@@ -14,11 +14,14 @@ endfunction()
 # ---------------------------------------------------------------- core library
 hammer_library(hammer hammer
   aspect_key.cpp
+  attention.cpp
+  body.cpp
   child_reset.cpp
   core.cpp
   dictionary.cpp
   errors.cpp
   fork_join_pool.cpp
+  lanes.cpp
   models.cpp
   schedule.cpp
   step_runner.cpp
@@ -44,3 +47,6 @@ add_subdirectory(util)
 if(HAMMER_BUILD_LIVE)
   add_subdirectory(live)
 endif()
+
+# The iCub library (hammer::icub).
+add_subdirectory(icub)

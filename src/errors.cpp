@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace HAMMER {
 
@@ -39,6 +40,8 @@ const char* toString(ModelError::Stage stage) {
       return "confidence function";
     case ModelError::Stage::Observer:
       return "step observer";
+    case ModelError::Stage::Attention:
+      return "attention policy";
   }
   return "unknown stage";
 }
@@ -100,6 +103,13 @@ ParseError::ParseError(const std::string& file, std::size_t line, std::size_t co
       line_(line),
       column_(column),
       reason_(message) {}
+
+ExecutionError::ExecutionError(const std::string& pair, const std::string& message,
+                               std::exception_ptr original)
+    : Error("executing the Signals of pair '" + pair + "': " + message),
+      pair_(pair),
+      message_(message),
+      original_(std::move(original)) {}
 
 SourceError::SourceError(const std::string& source, const std::string& message)
     : Error(source + ": " + message), source_(source), reason_(message) {}

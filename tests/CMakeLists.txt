@@ -32,6 +32,7 @@ hammer_add_test(test_core_update_rules SOURCES test_core_update_rules.cpp LIBS h
 hammer_add_test(test_paper_figure3 SOURCES test_paper_figure3.cpp LIBS hammer LABELS core)
 hammer_add_test(test_core_allocations SOURCES test_core_allocations.cpp LIBS hammer LABELS core)
 hammer_add_test(test_fork_join_pool SOURCES test_fork_join_pool.cpp LIBS hammer LABELS "core;concurrency")
+hammer_add_test(test_core_attention SOURCES test_core_attention.cpp LIBS hammer LABELS "core;concurrency")
 
 # -------------------------------------------------------------- skeleton
 hammer_add_test(test_skeleton SOURCES test_skeleton.cpp LIBS hammer_skeleton LABELS skeleton)
@@ -60,6 +61,10 @@ if(TARGET hammer_macarena)
   add_dependencies(test_recording_generator hammer_generate_recording)
   hammer_add_test(test_icub SOURCES test_icub.cpp
     LIBS hammer_macarena_icub LABELS "macarena;concurrency")
+  hammer_add_test(test_icub_library SOURCES test_icub_library.cpp
+    LIBS hammer_icub LABELS macarena)
+  hammer_add_test(test_icub_imitation SOURCES test_icub_imitation.cpp
+    LIBS hammer_macarena_icub hammer_macarena_nao LABELS "macarena;concurrency")
   hammer_add_test(test_icub_macarena SOURCES test_icub_macarena.cpp
     LIBS hammer_macarena_icub LABELS "macarena;concurrency")
   foreach(program IN ITEMS hammer_nao_macarena hammer_icub_macarena)

@@ -8,6 +8,8 @@
  */
 
 #include <cstddef>
+#include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,8 @@
 
 namespace HAMMER {
 namespace macarena {
+
+class ImitationBody;
 
 /**
  * A robot's pose pairs. An implementation registers ten pairs with the Core,
@@ -42,6 +46,12 @@ class RobotPairs {
    * @throws RegistrationError as Core::registerPair
    */
   virtual void registerPosePairs(Core& core) = 0;
+  /**
+   * The body that imitates the person (MacarenaOptions::imitate,
+   * imitation.hpp), writing what it does to @p out (which outlives it).
+   * @throws UsageError if the robot cannot imitate (the default)
+   */
+  virtual std::unique_ptr<ImitationBody> imitationBody(std::ostream& out);
 };
 
 /** Settings of a MacarenaRecogniser. */

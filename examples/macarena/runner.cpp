@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <array>
+#include <boost/make_shared.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <ostream>
@@ -20,6 +22,10 @@
 
 namespace HAMMER {
 namespace macarena {
+
+std::unique_ptr<ImitationBody> RobotPairs::imitationBody(std::ostream& /*out*/) {
+  throw UsageError(name() + " cannot imitate");
+}
 
 namespace {
 
@@ -85,6 +91,22 @@ struct LabelCounts {
   bool isMajority(std::size_t arm, Pose pose) const { return counts[arm][poseIndex(pose)] == max(arm); }
 };
 
+// Counts, per step, the pose pairs that ran and those attention skipped.
+void countPoseRuns(Core& core, MacarenaResult& result) {
+  const StringVector pairs = core.pairs();
+  std::vector<std::size_t> poses;
+  for (const std::string& name : allPairNames())
+    poses.push_back(static_cast<std::size_t>(std::find(pairs.begin(), pairs.end(), name) - pairs.begin()));
+  // The observer runs on the Core's thread, but only while the runner waits in step().
+  core.addStepObserver([poses, &result](const StepInfo& info) {
+    for (std::size_t index : poses) {
+      const PairStatus status = info.outputs->status(index);
+      if (status == PairStatus::Ran) ++result.poseRuns;
+      if (status == PairStatus::Skipped) ++result.poseSkips;
+    }
+  });
+}
+
 }  // namespace
 
 double Accuracy::left() const { return ratio(leftCorrect, scored); }
@@ -119,6 +141,23 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
   recogniserOptions.keepStepConfidences = !options.svgPath.empty();
   MacarenaRecogniser recogniser(robot, recogniserOptions);
   const Core& core = recogniser.core();
+  if (options.attention > 0) recogniser.core().setAttention(macarenaAttention(options.attention));
+  countPoseRuns(recogniser.core(), result);
+
+  // Imitation: the body writes to the file (or stdout) while the Core's pairs rehearse.
+  std::ofstream imitationFile;
+  std::unique_ptr<ImitationBody> body;
+  std::unique_ptr<Imitator> imitator;
+  if (!options.imitate.empty()) {
+    std::ostream* imitationOut = &std::cout;
+    if (options.imitate != "-") {
+      imitationFile.open(options.imitate);
+      if (!imitationFile) throw Error("cannot write the imitation trajectory to " + options.imitate);
+      imitationOut = &imitationFile;
+    }
+    body = robot.imitationBody(*imitationOut);
+    imitator.reset(new Imitator(recogniser.core(), *body, options.confidence));
+  }
 
   out << "HAMMER Macarena: " << robot.name() << " on " << options.recording << "\n"
       << "  " << core.pairCount() << " pairs in " << core.levels() << " levels, " << core.threads()
@@ -156,6 +195,8 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
       counts = LabelCounts();
       ++result.decided;
       if (options.keepIntervals) result.intervals.push_back(interval);
+      if (imitator)
+        imitator->imitate(decision.figure, interval.endTime, interval.labelled ? &interval.truth : nullptr);
 
       if (options.printTimeline) {
         out << "  " << padLeft(std::to_string(decision.index), 3) << "  "
@@ -220,6 +261,13 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
     }
   }
   result.skippedFrames = reader->skippedFrames();
+  if (imitator) {
+    body->finish();
+    result.imitated = imitator->decisions();
+    result.imitation = imitator->accuracy();
+    if (options.imitate != "-" && !imitationFile)
+      throw Error("writing the imitation trajectory to " + options.imitate + " failed");
+  }
 
   out << "\n" << result.frames << " frames, " << result.decided << " intervals";
   const std::size_t trailing = recogniser.openFrames();
@@ -232,6 +280,24 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
         << a.leftCorrect << "/" << a.scored << "), right " << percent(a.right()) << " (" << a.rightCorrect
         << "/" << a.scored << "), both arms " << percent(a.both()) << " (" << a.bothCorrect << "/" << a.scored
         << "), pose " << percent(a.pose()) << "\n";
+  }
+  if (options.attention > 0 || result.poseSkips > 0) {
+    out << "attention k = " << options.attention << " per arm: pose pairs ran " << result.poseRuns
+        << " times, skipped " << result.poseSkips << " ("
+        << percent(ratio(result.poseSkips, result.poseRuns + result.poseSkips))
+        << " of the pose-pair steps)\n";
+  }
+  if (imitator) {
+    out << "imitation: " << result.imitated << " decisions sent to the " << robot.name()
+        << " body, trajectory in "
+        << (options.imitate == "-" ? std::string("standard output") : options.imitate) << "\n";
+    const ImitationAccuracy& im = result.imitation;
+    if (im.scored > 0) {
+      out << "imitation accuracy over " << im.scored
+          << " labelled decisions (measured angles within theta): left " << percent(im.left()) << ", right "
+          << percent(im.right()) << ", both arms " << percent(im.both()) << ", arms " << percent(im.arms())
+          << "\n";
+    }
   }
   out << "Macarena performances detected: " << result.detections.size();
   if (result.expectedPerformances >= 0) {
@@ -286,6 +352,11 @@ MacarenaOptions parseArguments(int argc, const char* const* argv, const std::str
       options.svgPath = value();
     } else if (arg == "--quiet") {
       options.printTimeline = false;
+    } else if (arg == "--imitate") {
+      options.imitate = value();
+      if (options.imitate.empty()) throw UsageError("--imitate expects a file name or -");
+    } else if (arg == "--attention") {
+      options.attention = parseCount(arg, value(), 1);
     } else if (arg == "--help" || arg == "-h") {
       options.help = true;
     } else if (arg == "-") {
@@ -319,7 +390,8 @@ int macarenaMain(int argc, const char* const* argv, const std::string& program,
   }
   try {
     const std::unique_ptr<RobotPairs> robot = makeRobot();
-    runMacarena(options, *robot, std::cout);
+    // With the imitation trajectory on standard output, the report goes to stderr.
+    runMacarena(options, *robot, options.imitate == "-" ? std::cerr : std::cout);
   } catch (const std::exception& e) {
     std::cerr << program << ": " << e.what() << "\n";
     return 1;
@@ -329,7 +401,8 @@ int macarenaMain(int argc, const char* const* argv, const std::string& program,
 
 std::string usage(const std::string& program) {
   return "usage: " + program +
-         " [recording|-] [--threads N] [--svg out.svg] [--interval SECONDS] [--quiet] [--help]\n"
+         " [recording|-] [--threads N] [--svg out.svg] [--interval SECONDS] [--quiet]\n"
+         "         [--imitate FILE|-] [--attention K] [--help]\n"
          "  recording   skeleton recording (own CSV, MSRC-12 or PRECOG), '-' for stdin;\n"
          "              default: " +
          defaultRecordingPath() +
@@ -338,8 +411,17 @@ std::string usage(const std::string& program) {
          "  --svg       write the confidence plot to this file\n"
          "  --interval  seconds of frame time per decision (default 0.5: 15 frames at 30 Hz)\n"
          "  --quiet     print only the detections and the accuracy\n"
+         "  --imitate   after each decision, send the winning pose pair of each arm\n"
+         "              to the robot's body, which writes its trajectory (CSV) to\n"
+         "              FILE ('-': standard output; the report then goes to stderr)\n"
+         "  --attention each arm goes to its K most salient pose pairs each step\n"
+         "              (default: attention off, all five run)\n"
          "  --help      print this help and exit\n"
          "exit status: 0 on success, 1 if the run failed, 2 on a usage error\n";
+}
+
+AttentionPolicy::Ptr macarenaAttention(std::size_t k) {
+  return boost::make_shared<TopKAttention>(k, &recentConfidenceSaliency, k >= 2 ? 1 : 0);
 }
 
 std::string defaultRecordingPath() {

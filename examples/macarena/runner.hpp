@@ -17,6 +17,7 @@
 
 #include "macarena/confidence.hpp"
 #include "macarena/dance.hpp"
+#include "macarena/imitation.hpp"
 #include "macarena/macarena.hpp"
 #include "macarena/recogniser.hpp"
 
@@ -39,6 +40,18 @@ struct MacarenaOptions {
   bool printTimeline = true;     ///< print one line per interval
   /** Keep every interval in MacarenaResult::intervals (per-interval memory; off for endless streams). */
   bool keepIntervals = true;
+  /**
+   * Imitate: after each decision, send the winning pose pair of each arm to
+   * the robot's body (RobotPairs::imitationBody), which writes its
+   * trajectory to this file ("-": standard output). Empty: no imitation.
+   */
+  std::string imitate;
+  /**
+   * Attention: each arm's resource (the pairs' PairOptions::resources) goes
+   * to k of its pose pairs each step (macarenaAttention(k)). 0: attention
+   * off, every pair runs every step.
+   */
+  std::size_t attention = 0;
   bool help = false;  ///< --help was given: print usage() and exit 0
 };
 
@@ -87,6 +100,10 @@ struct MacarenaResult {
   Accuracy accuracy;
   bool labelled = false;          ///< the recording has left_pose/right_pose columns
   int expectedPerformances = -1;  ///< from "# macarena_performances: N", -1 if absent
+  std::size_t poseRuns = 0;       ///< steps in which a pose pair ran, summed over the ten
+  std::size_t poseSkips = 0;      ///< steps in which attention skipped a pose pair, likewise
+  std::size_t imitated = 0;       ///< decisions sent to the body (MacarenaOptions::imitate)
+  ImitationAccuracy imitation;    ///< the body's measured angles against the labels
 };
 
 /**
@@ -109,8 +126,8 @@ MacarenaResult runMacarena(const MacarenaOptions& options, RobotPairs& robot, st
 
 /**
  * Parses the command line shared by the examples:
- * `[recording|-] [--threads N] [--svg out.svg] [--interval SECONDS] [--quiet] [--help]`
- * (`--help` or `-h` sets MacarenaOptions::help).
+ * `[recording|-] [--threads N] [--svg out.svg] [--interval SECONDS] [--quiet]
+ * [--imitate FILE|-] [--attention K] [--help]` (`--help` or `-h` sets MacarenaOptions::help).
  * @p defaultRecording is used when no recording is given.
  * @throws UsageError on an unknown option or a bad number
  */
@@ -128,6 +145,16 @@ int macarenaMain(int argc, const char* const* argv, const std::string& program,
 
 /** The usage line of parseArguments(). */
 std::string usage(const std::string& program);
+
+/**
+ * The Macarena's attention policy: TopKAttention with k places per arm,
+ * saliency recentConfidenceSaliency() (the Macarena confidence changes are
+ * never negative, so sums would favour whoever was attended first), and,
+ * for k >= 2, one of the places given in turn to the arm's other poses, so
+ * that a pose the person begins is noticed within a few steps.
+ * docs/attention.md has the measurements behind the choice.
+ */
+AttentionPolicy::Ptr macarenaAttention(std::size_t k);
 
 /** The shipped recording: examples/data/macarena_synthetic.csv of the source tree. */
 std::string defaultRecordingPath();

@@ -14,6 +14,7 @@
  *           PredictionError        a prediction lacks a subscribed aspect
  *           NonFiniteConfidenceError
  *         ParseError               malformed recording or label file
+ *         ExecutionError           a body could not carry out a pair's Signals
  *         SourceError              a live source cannot go on (socket, stream)
  *
  * Every error carries its context as fields as well as in what(), so that
@@ -85,12 +86,12 @@ class AspectTypeError : public AspectError {
 class ModelError : public Error {
  public:
   /** Where in the step the failure happened. */
-  enum class Stage { Input, Inverse, Forward, Prediction, Confidence, Observer };
+  enum class Stage { Input, Inverse, Forward, Prediction, Confidence, Observer, Attention };
 
   ModelError(const std::string& pair, std::uint64_t step, Stage stage, const std::string& message,
              std::exception_ptr original = std::exception_ptr());
 
-  /** Name of the failing pair (empty for an observer). */
+  /** Name of the failing pair (empty for an observer or an attention policy). */
   const std::string& pair() const { return pair_; }
   /** Index of the step (the number of update() calls before the one that queued it). */
   std::uint64_t step() const { return step_; }
@@ -149,6 +150,24 @@ class ParseError : public Error {
   std::size_t line_;
   std::size_t column_;
   std::string reason_;
+};
+
+/** A body (body.hpp) refused or failed to carry out the Signals of a pair. */
+class ExecutionError : public Error {
+ public:
+  ExecutionError(const std::string& pair, const std::string& message,
+                 std::exception_ptr original = std::exception_ptr());
+  /** Name of the pair whose Signals were executed. */
+  const std::string& pair() const { return pair_; }
+  /** The message of the original exception. */
+  const std::string& message() const { return message_; }
+  /** The exception the body threw, if any. */
+  const std::exception_ptr& original() const { return original_; }
+
+ private:
+  std::string pair_;
+  std::string message_;
+  std::exception_ptr original_;
 };
 
 /**

@@ -121,34 +121,6 @@ constexpr double kHipOffsetZ = -0.1199;
 
 }  // namespace
 
-const char* armJointName(std::size_t joint) {
-  static const char* const names[kArmJoints] = {"shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow"};
-  if (joint >= kArmJoints) throw UsageError("iCub arm joint index out of range");
-  return names[joint];
-}
-
-JointLimits JointLimits::icub() {
-  JointLimits l;
-  l.min = {{-95 * kDeg, 0.0, -37 * kDeg, 5.5 * kDeg}};
-  l.max = {{5 * kDeg, 160.8 * kDeg, 100 * kDeg, 106 * kDeg}};
-  l.maxSpeed.fill(100 * kDeg);
-  l.maxAcceleration.fill(400 * kDeg);
-  return l;
-}
-
-JointVector JointLimits::clamp(const JointVector& q) const {
-  JointVector r;
-  for (std::size_t i = 0; i < kArmJoints; ++i) r[i] = std::max(min[i], std::min(max[i], q[i]));
-  return r;
-}
-
-bool JointLimits::contains(const JointVector& q) const {
-  for (std::size_t i = 0; i < kArmJoints; ++i) {
-    if (!(q[i] >= min[i] - 1e-9 && q[i] <= max[i] + 1e-9)) return false;
-  }
-  return true;
-}
-
 ArmPoints forwardKinematics(Arm arm, const JointVector& q) {
   const auto& table = dhTable(arm);
   // Joint values along the chain: torso (3) fixed, the four arm joints, wrist (3) fixed.
@@ -208,8 +180,8 @@ JointVector fitArmAngles(Arm arm, const std::array<double, 3>& target) {
     for (int i1 = 0; i1 < kGrid; ++i1) {
       for (int i2 = 0; i2 < kGrid; ++i2) {
         for (int i3 = 0; i3 < kGrid; ++i3) {
-          const int idx[4] = {i0, i1, i2, i3};
-          for (std::size_t j = 0; j < kArmJoints; ++j) {
+          const int idx[kPoseJoints] = {i0, i1, i2, i3};
+          for (std::size_t j = 0; j < kPoseJoints; ++j) {
             q[j] = limits.min[j] + (limits.max[j] - limits.min[j]) * (idx[j] + 0.5) / kGrid;
           }
           const double c = cost(q);
@@ -225,7 +197,7 @@ JointVector fitArmAngles(Arm arm, const std::array<double, 3>& target) {
   steps.last = 1e-6;
   steps.minGain = 1e-14;
   return coordinateSearch(
-      best, kArmJoints, [](JointVector& joints, std::size_t j) -> double& { return joints[j]; },
+      best, kPoseJoints, [](JointVector& joints, std::size_t j) -> double& { return joints[j]; },
       [&limits](const JointVector& joints) { return limits.clamp(joints); }, cost, steps);
 }
 

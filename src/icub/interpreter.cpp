@@ -1,4 +1,4 @@
-#include "macarena/icub/interpreter.hpp"
+#include <hammer/icub/interpreter.hpp>
 
 #include <algorithm>
 #include <boost/make_shared.hpp>
@@ -7,7 +7,7 @@
 #include <hammer/errors.hpp>
 
 namespace HAMMER {
-namespace macarena {
+namespace robots {
 namespace icub {
 
 namespace {
@@ -24,19 +24,11 @@ bool allFinite(const JointVector& v) {
 constexpr double kMinJerkPeakSpeed = 1.875;
 constexpr double kMinJerkPeakAcceleration = 5.773502691896258;
 
+void startHand(ArmBackend& backend, Hand hand) {
+  if (hand != Hand::Keep) backend.handMove(hand == Hand::Close ? 1.0 : 0.0);
+}
+
 }  // namespace
-
-Signals::Ptr makeSignals(const PositionInstruction& instruction) {
-  Signals::Ptr s = Signals::make();
-  s->put(kPositionInstruction, instruction);
-  return s;
-}
-
-Signals::Ptr makeSignals(const VelocityInstruction& instruction) {
-  Signals::Ptr s = Signals::make();
-  s->put(kVelocityInstruction, instruction);
-  return s;
-}
 
 ArmBackend::~ArmBackend() = default;
 
@@ -70,6 +62,9 @@ SimulatedArm::SimulatedArm(const std::string& name, const JointLimits& limits, c
         !std::isfinite(limits.maxAcceleration[j])) {
       throw UsageError("simulated iCub arm \"" + name + "\": bad limits for joint " + armJointName(j));
     }
+  }
+  if (!(limits.handSpeed > 0) || !std::isfinite(limits.handSpeed)) {
+    throw UsageError("simulated iCub arm \"" + name + "\": bad hand speed");
   }
   if (!(tick > 0) || !std::isfinite(tick)) {
     throw UsageError("simulated iCub arm \"" + name + "\": tick must be positive");
@@ -132,6 +127,15 @@ void SimulatedArm::velocityMove(const JointVector& velocities) {
   mode_ = Mode::Velocity;
 }
 
+void SimulatedArm::handMove(double closure) {
+  CallGuard guard(*this);
+  if (!(closure >= 0 && closure <= 1)) {
+    throw UsageError("simulated iCub arm \"" + name_ + "\": hand closure must lie in [0, 1]");
+  }
+  ++commands_;
+  handTarget_ = closure;
+}
+
 void SimulatedArm::stop() {
   CallGuard guard(*this);
   commandedVelocity_.fill(0);
@@ -140,6 +144,7 @@ void SimulatedArm::stop() {
 
 bool SimulatedArm::motionDone() {
   CallGuard guard(*this);
+  if (hand_ != handTarget_) return false;
   if (mode_ == Mode::Position) return false;
   if (mode_ == Mode::Velocity) {
     for (std::size_t j = 0; j < kArmJoints; ++j) {
@@ -156,6 +161,7 @@ EncoderReading SimulatedArm::encoders() {
   r.positions = q_;
   r.speeds = v_;
   r.accelerations = a_;
+  r.hand = hand_;
   return r;
 }
 
@@ -182,6 +188,13 @@ void SimulatedArm::sampleTrajectory(double t) {
 }
 
 void SimulatedArm::advance(double dt) {
+  // The hand: linear in closure, at its speed limit; exactly at the target when it arrives.
+  const double handStep = limits_.handSpeed * dt;
+  if (std::abs(handTarget_ - hand_) <= handStep) {
+    hand_ = handTarget_;
+  } else {
+    hand_ += handTarget_ > hand_ ? handStep : -handStep;
+  }
   if (mode_ == Mode::Position) {
     // The profile is analytic: jump straight to the end of the interval.
     time_ += dt;
@@ -232,22 +245,26 @@ Interpreter::Interpreter(const ArmBackend::Ptr& left, const ArmBackend::Ptr& rig
                          const InterpreterOptions& options)
     : left_(left), right_(right), options_(options) {
   if (!left_ || !right_) throw UsageError("iCub Interpreter: null backend");
-  if (!(options_.pollPeriod > 0) || !std::isfinite(options_.pollPeriod)) {
-    throw UsageError("iCub Interpreter: poll period must be positive");
-  }
+  const auto positive = [](double x) { return x > 0 && std::isfinite(x); };
+  if (!positive(options_.pollPeriod)) throw UsageError("iCub Interpreter: poll period must be positive");
+  if (!positive(options_.timeout)) throw UsageError("iCub Interpreter: settle time-out must be positive");
+  if (!positive(options_.fixedWait)) throw UsageError("iCub Interpreter: fixed wait must be positive");
 }
 
-Interpreter::Ptr Interpreter::simulated() {
+Interpreter::Ptr Interpreter::simulated(const JointVector& left, const JointVector& right,
+                                        const InterpreterOptions& options) {
   const JointLimits limits = JointLimits::icub();
   return boost::make_shared<Interpreter>(
-      boost::make_shared<SimulatedArm>("left_arm", limits, poseJoints(Arm::Left, Pose::Resting)),
-      boost::make_shared<SimulatedArm>("right_arm", limits, poseJoints(Arm::Right, Pose::Resting)));
+      boost::make_shared<SimulatedArm>(partName(Part::LeftArm), limits, left),
+      boost::make_shared<SimulatedArm>(partName(Part::RightArm), limits, right), options);
 }
 
-ArmBackend& Interpreter::backend(Arm arm) const { return arm == Arm::Left ? *left_ : *right_; }
+ArmBackend& Interpreter::backend(Part arm) const { return arm == Part::LeftArm ? *left_ : *right_; }
 
 void Interpreter::execute(const PositionInstruction& instruction) {
-  backend(instruction.arm).positionMove(instruction.targets, instruction.duration);
+  ArmBackend& b = backend(instruction.arm);
+  b.positionMove(instruction.targets, instruction.duration);
+  startHand(b, instruction.hand);
 }
 
 void Interpreter::execute(const VelocityInstruction& instruction) {
@@ -255,12 +272,20 @@ void Interpreter::execute(const VelocityInstruction& instruction) {
     throw UsageError("iCub velocity instruction: duration must be finite and >= 0");
   }
   ArmBackend& b = backend(instruction.arm);
+  startHand(b, instruction.hand);
   b.velocityMove(instruction.velocities);
   b.delay(instruction.duration);
   b.stop();
 }
 
-bool Interpreter::waitMotionDone(Arm arm, double timeout) {
+bool Interpreter::settle(Part arm) {
+  if (options_.settle == SettleMode::UntilMotionDone) return waitMotionDone(arm, options_.timeout);
+  ArmBackend& b = backend(arm);
+  b.delay(options_.fixedWait);
+  return b.motionDone();
+}
+
+bool Interpreter::waitMotionDone(Part arm, double timeout) {
   ArmBackend& b = backend(arm);
   const double start = b.now();
   while (!b.motionDone()) {
@@ -270,8 +295,8 @@ bool Interpreter::waitMotionDone(Arm arm, double timeout) {
   return true;
 }
 
-EncoderReading Interpreter::encoders(Arm arm) { return backend(arm).encoders(); }
+EncoderReading Interpreter::encoders(Part arm) { return backend(arm).encoders(); }
 
 }  // namespace icub
-}  // namespace macarena
+}  // namespace robots
 }  // namespace HAMMER
