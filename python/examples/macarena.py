@@ -4,9 +4,8 @@ skeleton stream with the Nao's ten pose pairs and the dance FSM.
 
 It shows how to: read a recording frame by frame, turn each frame into the
 six-angle State, step a Core holding C++ pairs from Python, take each step's
-confidences with a Python step observer, apply the paper's decision rule in
-Python (every 15 frames the most confident pair of each arm wins), and read
-the dance model's detections. The dance model resets the pose pairs'
+decisions the dance model takes on the frames' timestamps (every 0.5 s the
+most confident pair of each arm wins), and its detections. The dance model resets the pose pairs'
 confidences after each decision itself (a ChildReset): the program only
 reads.
 
@@ -20,7 +19,7 @@ Pair graph (as examples/nao_macarena.cpp):
                        macarena_dance   (FSM over (left pose, right pose))
 
 Run:  PYTHONPATH=build/python /usr/bin/python3 python/examples/macarena.py
-      [recording] [--threads N] [--interval N] [--python-confidence]
+      [recording] [--threads N] [--interval SECONDS] [--python-confidence]
 
 Expected output on the shipped (synthetic) recording, shortened:
 
@@ -57,50 +56,35 @@ def macarena_confidence(pair, actual, predicted):
         if error > math.pi:
             error = 2 * math.pi - error
         threshold = ELBOW_THRESHOLD if name.endswith("elbow") else OTHER_THRESHOLD
-        total += -min(error / threshold, 1.0)  # (2)
-    return 1.0 + total / len(names)  # (3), added to the confidence by the Core (4)
+        total += 1.0 - min(error / threshold, 1.0)  # (2), a reward in [0, 1]
+    return total / len(names)  # (3), added to the confidence by the Core (4)
 
 
-def best_pose(confidences, arm):
-    """The pose whose pair of this arm is the most confident (ties: first pose)."""
-    best = None
-    for pose in macarena.kPoses:
-        value = confidences[macarena.pairName(arm, pose)]
-        if best is None or value > best[1]:
-            best = (pose, value)
-    return best[0]
-
-
-def run(recording, threads=1, interval=15, python_confidence=False, out=None):
+def run(recording, threads=1, interval=0.5, python_confidence=False, out=None):
     """Runs the example; returns (decisions, detections). A decision is
     (index, first frame, last frame, left pose, right pose)."""
     core = hammer.Core.make(hammer.CoreOptions(threads=threads))
     core.setConfidenceFunction(macarena_confidence if python_confidence else macarena.MacarenaConfidence())
     robot = macarena.NaoRobot()
     robot.registerPosePairs(core)
-    # Added before the dance model's reset observer: sees each step's
-    # confidences before the reset that follows a decision.
-    last = {}
-    core.addStepObserver(lambda info: last.update(core.confidences()))
     dance = macarena.DanceModel.registerWith(core, macarena.DanceOptions(interval=interval))
     if out:
         print("HAMMER Macarena from Python: %s, %d pairs in %d levels, %d thread(s)"
               % (robot.name(), core.pairCount(), core.levels(), core.threads()), file=out)
-
     decisions = []
     frames = 0
     reported = 0
     for frame in skeleton.openRecording(recording):
-        core.step(skeleton.armAngleState(frame))
+        state = skeleton.armAngleState(frame)
+        state.put("time", frame.time)  # the dance model cuts its intervals on it
+        core.step(state)
         frames += 1
-        if frames % interval != 0:
-            continue
-        left = best_pose(last, macarena.Arm.Left)
-        right = best_pose(last, macarena.Arm.Right)
-        decisions.append((len(decisions), frames - interval, frames - 1, left, right))
-        if out:
-            print("  %3d  frames %-10s %-10s %s" % (len(decisions) - 1, "%d-%d" % (frames - interval, frames - 1),
-                                                   macarena.poseName(left), macarena.poseName(right)), file=out)
+        for d in dance.decisionsSince(len(decisions)):
+            left, right = d.figure.left, d.figure.right
+            decisions.append((d.index, d.firstFrame, d.lastFrame, left, right))
+            if out:
+                print("  %3d  frames %-10s %-10s %s" % (d.index, "%d-%d" % (d.firstFrame, d.lastFrame),
+                                                       macarena.poseName(left), macarena.poseName(right)), file=out)
         detections = dance.detections()
         for d in detections[reported:]:
             if out:
@@ -118,7 +102,8 @@ def main(argv):
     parser.add_argument("recording", nargs="?", default=macarena.defaultRecordingPath(),
                         help="skeleton recording (own CSV, MSRC-12 or PRECOG); default: the shipped one")
     parser.add_argument("--threads", type=int, default=1, help="threads of the Core (default 1)")
-    parser.add_argument("--interval", type=int, default=15, help="frames per decision (default 15)")
+    parser.add_argument("--interval", type=float, default=0.5,
+                        help="seconds of frame time per decision (default 0.5 = 15 frames at 30 Hz)")
     parser.add_argument("--python-confidence", action="store_true",
                         help="use the confidence function written in Python instead of the C++ one")
     args = parser.parse_args(argv)

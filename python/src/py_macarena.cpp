@@ -118,21 +118,21 @@ void defineMacarena(py::module_& parent) {
       .def_readwrite("figure", &IntervalDecision::figure);
   m.def("bestPose", &bestPose, "confidences"_a, "arm"_a,
         "The pose of arm whose pair has the highest confidence (ties: first in kPoses).");
-  py::class_<IntervalDecider>(m, "IntervalDecider",
-                              "The paper's decision rule: every interval frames, the most confident pair of "
-                              "each arm wins; the caller then resets the confidences.")
-      .def(py::init<std::size_t>(), "interval"_a = 15)
-      .def(
-          "add",
-          [](IntervalDecider& d, const ConfidenceMap& confidences) -> py::object {
-            IntervalDecision decision;
-            if (!d.add(confidences, decision)) return py::none();
-            return py::cast(decision);
-          },
-          "confidences"_a,
-          "Counts one frame; returns the IntervalDecision on an interval's last frame, else None.")
-      .def("interval", &IntervalDecider::interval)
-      .def("frames", &IntervalDecider::frames);
+  py::class_<IntervalClock> clock(
+      m, "IntervalClock",
+      "The clock of the paper's decision rule on the frames' timestamps: intervals of "
+      "seconds (0.5 s = 15 frames at 30 Hz); add() says whether a frame closed one.");
+  py::enum_<IntervalClock::Close>(clock, "Close")
+      .value("None_", IntervalClock::Close::None)
+      .value("AtThisFrame", IntervalClock::Close::AtThisFrame)
+      .value("BeforeThisFrame", IntervalClock::Close::BeforeThisFrame);
+  clock.def(py::init<double>(), "seconds"_a = 0.5)
+      .def("add", &IntervalClock::add, "time"_a,
+           "Counts a frame of timestamp time (seconds); returns what it closed (Close).")
+      .def("closed", &IntervalClock::closed, "The interval the last closing add() completed.")
+      .def("openFrames", &IntervalClock::openFrames)
+      .def("frames", &IntervalClock::frames)
+      .def("seconds", &IntervalClock::seconds);
 
   py::class_<FsmOptions>(m, "FsmOptions", "Settings of MacarenaFsm.")
       .def(py::init([](std::size_t tolerance) {
@@ -156,7 +156,7 @@ void defineMacarena(py::module_& parent) {
       .def_readonly("firstFrame", &DanceDetection::firstFrame)
       .def_readonly("lastFrame", &DanceDetection::lastFrame);
   py::class_<DanceOptions>(m, "DanceOptions", "Settings of the dance model.")
-      .def(py::init([](std::size_t interval, const FsmOptions& fsm) {
+      .def(py::init([](double interval, const FsmOptions& fsm) {
              DanceOptions o;
              o.interval = interval;
              o.fsm = fsm;

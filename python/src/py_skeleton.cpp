@@ -141,8 +141,9 @@ void defineSkeleton(py::module_& parent) {
       .def(py::init<const std::string&, double>(), "path"_a,
            "framePeriod"_a = PrecogReader::kDefaultFramePeriod)
       .def("framePeriod", &PrecogReader::framePeriod);
-  m.def("openRecording", &openRecording, "path"_a,
-        "Opens path with the reader its content calls for (own CSV, PRECOG or MSRC-12).");
+  m.def("openRecording", static_cast<std::unique_ptr<SkeletonReader> (*)(const std::string&)>(&openRecording),
+        "path"_a,
+        "Opens path ('-' is stdin) with the reader its content calls for (own CSV, PRECOG or MSRC-12).");
 
   py::class_<Tag>(m, "Tag", "One MSRC-12 action point.")
       .def_readonly("tick", &Tag::tick)

@@ -103,7 +103,7 @@ std::function<void()> thrower(const std::exception_ptr& error) {
 
 }  // namespace
 
-void PushSource::finish(std::exception_ptr error) {
+void PushSource::finish(const std::exception_ptr& error) {
   std::function<void()> throwError = thrower(error);
   std::lock_guard<std::mutex> lock(mutex_);
   if (finished_) return;
@@ -141,7 +141,7 @@ bool PushSource::next(Frame& frame) {
       if (entry.error) {
         error = entry.error;
       } else {
-        frame = std::move(entry.frame);
+        frame = entry.frame;
         ++delivered_;
       }
       queue_.pop_front();

@@ -171,7 +171,7 @@ class PushSource : public SkeletonSource {
    * Error with its message), so that no exception object is shared between
    * the producer's thread and the consumer's.
    */
-  void finish(std::exception_ptr error = std::exception_ptr());
+  void finish(const std::exception_ptr& error = std::exception_ptr());
 
   bool next(Frame& frame) override;
   void close() override;
