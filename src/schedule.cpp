@@ -147,7 +147,8 @@ Schedule::Schedule(const Registry& registry) : id_(nextScheduleId()) {
           pairs_.push_back(registry.pair(i));
           PairSpec& placed = pairs_.back();
           if (!placed.confidence) placed.confidence = registry.coreWideConfidence();
-          if (placed.dependencyConfidences == DependencyConfidences::PreviousStep && !placed.dependencies.empty())
+          if (placed.dependencyConfidences == DependencyConfidences::PreviousStep &&
+              !placed.dependencies.empty())
             readsPrevious_ = true;
         }
         if (pass == 0) {
