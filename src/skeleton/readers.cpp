@@ -196,7 +196,9 @@ class FdStreambuf : public std::streambuf {
       }
       if (got == 0) return traits_type::eof();
       if (errno != EINTR) {
-        throw ParseError(name_, 0, 0, std::string("read error: ") + std::strerror(errno));
+        throw ParseError(
+            name_, 0, 0,
+            std::string("read error: ") + std::error_code(errno, std::generic_category()).message());
       }
     }
   }
@@ -839,7 +841,10 @@ std::unique_ptr<SkeletonReader> openRecording(const std::string& path) {
         std::unique_ptr<std::streambuf>(new detail::FdStreambuf(STDIN_FILENO, false, input.name))));
   } else {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) throw ParseError(path, 0, 0, std::string("cannot open file: ") + std::strerror(errno));
+    if (fd < 0)
+      throw ParseError(
+          path, 0, 0,
+          std::string("cannot open file: ") + std::error_code(errno, std::generic_category()).message());
     input.name = path;
     input.owned.reset(
         new detail::OwnedStream(std::unique_ptr<std::streambuf>(new detail::FdStreambuf(fd, true, path))));
