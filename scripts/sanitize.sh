@@ -2,7 +2,10 @@
 # Sanitizer builds of the test suite, with clang++:
 #   asan: AddressSanitizer + UndefinedBehaviorSanitizer + LeakSanitizer, the
 #         whole suite (build-asan; ctest without the 'package' label, whose
-#         consumer project cannot link an instrumented static library)
+#         consumer project cannot link an instrumented static library, and
+#         without the 'data' label: the cross-validated evaluation on the
+#         development recordings takes minutes of CPU even in Release, and
+#         its code runs instrumented in the eval and gesture tests)
 #   tsan: ThreadSanitizer, only the tests labelled 'concurrency' (build-tsan);
 #         they run the Core on 1, 2 and 4 threads
 # The Python module is not built here: an instrumented extension needs the
@@ -63,7 +66,7 @@ run_asan() {
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
   export LSAN_OPTIONS="report_objects=1"
   HAMMER_FAULT_STEPS="${HAMMER_ASAN_FAULT_STEPS:-30000}" \
-    ctest --test-dir "$dir" -j"$jobs" --output-on-failure -LE package \
+    ctest --test-dir "$dir" -j"$jobs" --output-on-failure -LE "package|data" \
       --output-log "$dir/ctest-asan.log"
   check_logs "$dir/ctest-asan.log"
 }
