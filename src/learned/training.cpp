@@ -126,7 +126,7 @@ Demonstration loadDemonstration(const std::string& path, const TrainOptions& opt
   std::vector<skeleton::Tag> tags;
   auto* csv = dynamic_cast<skeleton::CsvSkeletonReader*>(reader.get());
   int labelColumn = -1;
-  if (dynamic_cast<skeleton::Msrc12Reader*>(reader.get()) != nullptr) {
+  if (reader->format() == skeleton::RecordingFormat::Msrc12) {
     d.format = DemonstrationFormat::Msrc12;
     const fs::path tagPath = fs::path(path).replace_extension(".tagstream");
     if (!fs::exists(tagPath))

@@ -75,7 +75,7 @@ void evaluateFile(FileOutcome& out, const GestureSet& msrcSet, const GestureSet&
     std::unique_ptr<skeleton::SkeletonReader> reader = skeleton::openRecording(path);
     std::vector<skeleton::Tag> tags;
     const GestureSet* set = nullptr;
-    if (dynamic_cast<skeleton::Msrc12Reader*>(reader.get()) != nullptr) {
+    if (reader->format() == skeleton::RecordingFormat::Msrc12) {
       out.format = Format::Msrc12;
       set = &msrcSet;
       const fs::path tagPath = fs::path(path).replace_extension(".tagstream");
@@ -84,7 +84,7 @@ void evaluateFile(FileOutcome& out, const GestureSet& msrcSet, const GestureSet&
         return;
       }
       tags = skeleton::readTagstream(tagPath.string());
-    } else if (dynamic_cast<skeleton::PrecogReader*>(reader.get()) != nullptr) {
+    } else if (reader->format() == skeleton::RecordingFormat::Precog) {
       out.format = Format::Precog;
       set = &precogSet;
     } else {
