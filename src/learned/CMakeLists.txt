@@ -1,6 +1,7 @@
 # Gesture pairs learned from demonstrations: model file, Core pairs, the
 # probabilistic confidence mode, learning (docs/learning.md). Boost + std only.
 add_library(hammer_learned
+  detector.cpp
   model_file.cpp
   pairs.cpp
   posterior.cpp

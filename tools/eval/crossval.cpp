@@ -38,6 +38,8 @@ std::vector<LearnedDecision> decisionGrid(LearnedMode mode) {
   return grid;
 }
 
+std::vector<double> detectorLevels() { return {0.5, 0.7, 0.8, 0.9, 0.95, 0.98, 0.99, 0.995}; }
+
 std::string subjectOf(const std::string& path) {
   const std::string stem = fs::path(path).stem().string();
   static const std::regex msrc(".*_p([0-9]+)$"), precog("^Seq[0-9]+_([0-9]+)$");
@@ -92,10 +94,56 @@ std::size_t bestOf(const std::vector<Evaluation>& scored) {
   return best;
 }
 
+// The detector over the pairs: its statistics come from the inner folds'
+// traces (each subject's recordings run by models that did not see that
+// subject, as a new person's would be); its firing level is chosen by
+// leaving each training subject out of the detector in turn; the detector
+// returned is fitted on every training subject.
+void chooseDetector(const std::vector<std::vector<Replay>>& replays,
+                    const std::vector<learned::ModelSet>& models, const std::vector<int>& gestures,
+                    learned::Detector& detector, double& bestF1) {
+  const std::size_t classes = models.front().gestures.size() + 1;
+  const std::size_t dims = learned::DetectorInput::sizeFor(models.front().features.size(), classes);
+  std::vector<learned::DetectorStats> stats(replays.size(), learned::DetectorStats(classes, dims));
+  std::vector<std::vector<std::vector<std::vector<double>>>> inputs(replays.size());
+  for (std::size_t f = 0; f < replays.size(); ++f) {
+    for (const Replay& r : replays[f]) {
+      inputs[f].push_back(detectorInputs(r.recording->demo, r.trace, models[f]));
+      addDetectorStats(r.recording->demo, inputs[f].back(), models[f], stats[f]);
+    }
+  }
+  const std::vector<double> levels = detectorLevels();
+  std::vector<Evaluation> scored(levels.size(), Evaluation(gestures));
+  for (std::size_t f = 0; f < replays.size(); ++f) {
+    learned::DetectorStats others(classes, dims);
+    for (std::size_t o = 0; o < replays.size(); ++o) {
+      if (o != f) others.merge(stats[o]);
+    }
+    const learned::Detector d = learned::fitDetector(others);
+    for (std::size_t r = 0; r < replays[f].size(); ++r) {
+      const std::vector<std::vector<double>> p = detectorPosteriors(inputs[f][r], d);
+      for (std::size_t l = 0; l < levels.size(); ++l) {
+        scored[l].add(replays[f][r].recording->truth,
+                      detectorEvents(replays[f][r].trace, p, models[f], levels[l], levels[l] - kDetectorRearm,
+                                     d.refractoryFrames),
+                      kTightTolerance, replays[f][r].recording->seconds);
+      }
+    }
+  }
+  const std::size_t best = bestOf(scored);
+  learned::DetectorStats all(classes, dims);
+  for (const learned::DetectorStats& s : stats) all.merge(s);
+  detector = learned::fitDetector(all);
+  detector.on = levels[best];
+  detector.off = levels[best] - kDetectorRearm;
+  bestF1 = scored[best].macroF1();
+}
+
 // Inner leave-one-subject-out over @p training (pointers into the loaded set).
 void innerChoice(const std::vector<const Loaded*>& training, const std::vector<learned::GestureSpec>& specs,
                  const learned::TrainOptions& options, LearnedDecision& additive,
-                 LearnedDecision& probabilistic, double& additiveF1, double& probabilisticF1) {
+                 LearnedDecision& probabilistic, double& additiveF1, double& probabilisticF1,
+                 learned::Detector& detector, double& detectorF1) {
   std::set<std::string> subjects;
   for (const Loaded* l : training) subjects.insert(l->subject);
   if (subjects.size() < 2) {
@@ -138,6 +186,7 @@ void innerChoice(const std::vector<const Loaded*>& training, const std::vector<l
     (mode == LearnedMode::Additive ? additive : probabilistic) = grid[best];
     (mode == LearnedMode::Additive ? additiveF1 : probabilisticF1) = scored[best].macroF1();
   }
+  chooseDetector(replays, models, gestures, detector, detectorF1);
 }
 
 std::vector<Event> baselineEvents(const learned::Demonstration& demo, const GestureSet& set) {
@@ -156,13 +205,15 @@ void runFold(const std::string& held, const std::vector<Loaded>& all, const Gest
   out.subject = held;
   std::vector<const Loaded*> training, test;
   for (const Loaded& l : all) (l.subject == held ? test : training).push_back(&l);
+  learned::Detector detector;
   innerChoice(training, specs, options, out.additiveChoice, out.probabilisticChoice, out.innerAdditiveF1,
-              out.innerProbabilisticF1);
+              out.innerProbabilisticF1, detector, out.innerDetectorF1);
+  out.detectorOn = detector.on;
   std::vector<const learned::Demonstration*> learnOn;
   for (const Loaded* l : training) learnOn.push_back(&l->demo);
   learned::ModelSet models = learned::train(learnOn, specs, options);
   const std::vector<int> gestures = scoredLabelsOf(specs);
-  for (Scores* s : {&out.baseline, &out.additive, &out.probabilistic}) {
+  for (Scores* s : {&out.baseline, &out.additive, &out.probabilistic, &out.detector}) {
     s->tight = s->loose = Evaluation(gestures);
   }
   for (const Loaded* l : test) {
@@ -175,6 +226,10 @@ void runFold(const std::string& held, const std::vector<Loaded>& all, const Gest
     scoreEvents(
         out.probabilistic, *l,
         learnedEvents(trace, models, LearnedMode::Probabilistic, out.probabilisticChoice, &posterior));
+    const std::vector<std::vector<double>> p =
+        detectorPosteriors(detectorInputs(l->demo, trace, models), detector);
+    scoreEvents(out.detector, *l,
+                detectorEvents(trace, p, models, detector.on, detector.off, detector.refractoryFrames));
     for (const auto& kv : anticipation(l->demo, trace, models, posterior))
       out.anticipation[kv.first].merge(kv.second);
   }
@@ -211,12 +266,13 @@ void crossValidateSet(std::vector<Loaded>& all, CrossValidation& cv, const RunOp
     if (e) std::rethrow_exception(e);
   }
   const std::vector<int> gestures = scoredLabelsOf(cv.learnedGestures);
-  for (Scores* s : {&cv.baseline, &cv.additive, &cv.probabilistic})
+  for (Scores* s : {&cv.baseline, &cv.additive, &cv.probabilistic, &cv.detector})
     s->tight = s->loose = Evaluation(gestures);
   for (const SubjectResult& s : cv.subjects) {
     cv.baseline.merge(s.baseline);
     cv.additive.merge(s.additive);
     cv.probabilistic.merge(s.probabilistic);
+    cv.detector.merge(s.detector);
     for (const auto& kv : s.anticipation) cv.anticipation[kv.first].merge(kv.second);
   }
 }
@@ -240,8 +296,9 @@ void chooseDecision(const std::vector<const learned::Demonstration*>& demonstrat
   }
   std::vector<const Loaded*> training;
   for (const Loaded& l : loaded) training.push_back(&l);
-  double a = 0, p = 0;
-  innerChoice(training, gestures, options, additive, probabilistic, a, p);
+  double a = 0, p = 0, dF1 = 0;
+  learned::Detector detector;
+  innerChoice(training, gestures, options, additive, probabilistic, a, p, detector, dF1);
   if (additiveF1) *additiveF1 = a;
   if (probabilisticF1) *probabilisticF1 = p;
 }

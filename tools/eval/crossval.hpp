@@ -34,9 +34,10 @@ struct SubjectResult {
   std::string subject;
   std::size_t recordings = 0;
   std::size_t frames = 0;
-  Scores baseline, additive, probabilistic;
+  Scores baseline, additive, probabilistic, detector;
   LearnedDecision additiveChoice, probabilisticChoice;
-  double innerAdditiveF1 = 0, innerProbabilisticF1 = 0;  ///< best inner cross-validated figure
+  double detectorOn = 0;  ///< the detector's firing level chosen by the inner cross-validation
+  double innerAdditiveF1 = 0, innerProbabilisticF1 = 0, innerDetectorF1 = 0;  ///< best inner figure
   std::map<int, Anticipation> anticipation;
 };
 
@@ -45,7 +46,7 @@ struct CrossValidation {
   GestureSet set;  ///< the hand-built pairs (names, reported gestures)
   std::vector<learned::GestureSpec> learnedGestures;
   std::vector<SubjectResult> subjects;
-  Scores baseline, additive, probabilistic;  ///< pooled over the held-out subjects
+  Scores baseline, additive, probabilistic, detector;  ///< pooled over the held-out subjects
   std::map<int, Anticipation> anticipation;
   bool empty() const { return subjects.empty(); }
 };
@@ -59,6 +60,11 @@ struct CrossValidationRun {
 
 /** The grid the inner cross-validation searches (fixed a priori). */
 std::vector<LearnedDecision> decisionGrid(LearnedMode mode);
+
+/** The detector firing levels the inner cross-validation tries (fixed a priori). */
+std::vector<double> detectorLevels();
+/** The detector re-arms this far below its firing level. */
+constexpr double kDetectorRearm = 0.3;
 
 /** The subject of a recording, from its file name (see the file comment). */
 std::string subjectOf(const std::string& path);

@@ -45,12 +45,15 @@ Spread spreadOf(const CrossValidation& cv, const Scores SubjectResult::*which) {
 
 std::string median(const std::vector<double>& v) { return v.empty() ? "-" : fixed(percentile(v, 50), 0); }
 
+constexpr int kRecognisers = 4;
 const char* const kModes[] = {"baseline (hand-built, additive)", "learned, additive",
-                              "learned, probabilistic"};
+                              "learned, probabilistic", "learned + detector"};
 const Scores SubjectResult::*const kSubjectScores[] = {&SubjectResult::baseline, &SubjectResult::additive,
-                                                       &SubjectResult::probabilistic};
+                                                       &SubjectResult::probabilistic,
+                                                       &SubjectResult::detector};
 const Scores CrossValidation::*const kPooledScores[] = {
-    &CrossValidation::baseline, &CrossValidation::additive, &CrossValidation::probabilistic};
+    &CrossValidation::baseline, &CrossValidation::additive, &CrossValidation::probabilistic,
+    &CrossValidation::detector};
 
 std::string gestureLabel(const CrossValidation& cv, int g) {
   for (const learned::GestureSpec& s : cv.learnedGestures) {
@@ -74,7 +77,7 @@ void writeSet(std::ostream& out, const CrossValidation& cv, const std::string& t
   out << pad("pooled over held-out " + unit + "s", 34) << lpad("F1 333ms", 9) << lpad("F1 1s", 7)
       << lpad("FP/min", 8) << lpad("lat med", 8) << lpad("p90", 6) << "   worst " << unit
       << "      spread (min..max, sd)\n";
-  for (int m = 0; m < 3; ++m) {
+  for (int m = 0; m < kRecognisers; ++m) {
     const Scores& s = cv.*kPooledScores[m];
     const Spread sp = spreadOf(cv, kSubjectScores[m]);
     out << pad(kModes[m], 34) << lpad(fixed(s.tight.macroF1(), 3), 9) << lpad(fixed(s.loose.macroF1(), 3), 7)
@@ -85,11 +88,11 @@ void writeSet(std::ostream& out, const CrossValidation& cv, const std::string& t
   }
   out << "\nper gesture, pooled, +-10 frames (333 ms): F1 (precision/recall), median latency ms\n";
   out << pad("gesture", 30) << lpad("items", 6) << "   " << pad("baseline", 22) << pad("learned additive", 22)
-      << pad("learned probabilistic", 22) << "\n";
+      << pad("learned probabilistic", 22) << pad("learned + detector", 22) << "\n";
   for (int g : cv.probabilistic.tight.gestures()) {
     out << pad(gestureLabel(cv, g), 30) << lpad(std::to_string(cv.probabilistic.tight.score(g).items), 6)
         << "   ";
-    for (int m = 0; m < 3; ++m) {
+    for (int m = 0; m < kRecognisers; ++m) {
       const Evaluation& e = (cv.*kPooledScores[m]).tight;
       const GestureScore sc = e.score(g);
       out << pad(fixed(sc.f1, 2) + " (" + fixed(sc.precision, 2) + "/" + fixed(sc.recall, 2) + ") " +
@@ -101,18 +104,20 @@ void writeSet(std::ostream& out, const CrossValidation& cv, const std::string& t
   out << "\nper held-out " << unit
       << ": macro-F1 at +-10 frames, false positives per minute, chosen parameters\n";
   out << pad(unit, 12) << lpad("rec", 4) << lpad("baseline", 10) << lpad("additive", 10)
-      << lpad("probab.", 10) << lpad("FP/min b/a/p", 18)
-      << "   additive on | probabilistic T, on   (inner F1 a/p)\n";
+      << lpad("probab.", 10) << lpad("detector", 10) << lpad("FP/min b/a/p/d", 22)
+      << "   additive on | probabilistic T, on | detector on   (inner F1 a/p/d)\n";
   for (const SubjectResult& r : cv.subjects) {
     out << pad(r.subject, 12) << lpad(std::to_string(r.recordings), 4);
-    for (int m = 0; m < 3; ++m) out << lpad(fixed((r.*kSubjectScores[m]).tight.macroF1(), 3), 10);
+    for (int m = 0; m < kRecognisers; ++m) out << lpad(fixed((r.*kSubjectScores[m]).tight.macroF1(), 3), 10);
     out << lpad(fixed(r.baseline.tight.falsePositivesPerMinute(), 1) + "/" +
                     fixed(r.additive.tight.falsePositivesPerMinute(), 1) + "/" +
-                    fixed(r.probabilistic.tight.falsePositivesPerMinute(), 1),
-                18)
+                    fixed(r.probabilistic.tight.falsePositivesPerMinute(), 1) + "/" +
+                    fixed(r.detector.tight.falsePositivesPerMinute(), 1),
+                22)
         << "   " << fixed(r.additiveChoice.on, 2) << " | " << fixed(r.probabilisticChoice.temperature, 2)
-        << ", " << fixed(r.probabilisticChoice.on, 2) << "   (" << fixed(r.innerAdditiveF1, 3) << "/"
-        << fixed(r.innerProbabilisticF1, 3) << ")\n";
+        << ", " << fixed(r.probabilisticChoice.on, 2) << " | " << fixed(r.detectorOn, 2) << "   ("
+        << fixed(r.innerAdditiveF1, 3) << "/" << fixed(r.innerProbabilisticF1, 3) << "/"
+        << fixed(r.innerDetectorF1, 3) << ")\n";
   }
   out << "\nanticipation (learned, probabilistic): does the right pair lead the posterior at the action "
          "point, "
@@ -147,12 +152,13 @@ void jsonScores(std::ostream& out, const Evaluation& e, const CrossValidation& c
   out << "]}";
 }
 
-void jsonModes(std::ostream& out, const Scores& b, const Scores& a, const Scores& p,
-               const CrossValidation& cv, const std::string& indent) {
-  const Scores* all[] = {&b, &a, &p};
-  const char* names[] = {"baseline", "additive", "probabilistic"};
+const char* const kJsonNames[] = {"baseline", "additive", "probabilistic", "detector"};
+
+void jsonModes(std::ostream& out, const Scores* const (&all)[kRecognisers], const CrossValidation& cv,
+               const std::string& indent) {
+  const char* const* names = kJsonNames;
   out << "{";
-  for (int m = 0; m < 3; ++m) {
+  for (int m = 0; m < kRecognisers; ++m) {
     out << (m ? "," : "") << "\n" << indent << "  \"" << names[m] << "\": {\"tight\": ";
     jsonScores(out, all[m]->tight, cv);
     out << ", \"loose\": ";
@@ -164,10 +170,10 @@ void jsonModes(std::ostream& out, const Scores& b, const Scores& a, const Scores
 
 void jsonSet(std::ostream& out, const CrossValidation& cv) {
   out << "{\n    \"folds\": " << cv.subjects.size() << ",\n    \"pooled\": ";
-  jsonModes(out, cv.baseline, cv.additive, cv.probabilistic, cv, "    ");
+  jsonModes(out, {&cv.baseline, &cv.additive, &cv.probabilistic, &cv.detector}, cv, "    ");
   out << ",\n    \"spread\": {";
-  const char* names[] = {"baseline", "additive", "probabilistic"};
-  for (int m = 0; m < 3; ++m) {
+  const char* const* names = kJsonNames;
+  for (int m = 0; m < kRecognisers; ++m) {
     const Spread s = spreadOf(cv, kSubjectScores[m]);
     out << (m ? ", " : "") << "\"" << names[m] << "\": {\"worst_subject\": " << jsonString(s.worst)
         << ", \"min\": " << num(s.min) << ", \"max\": " << num(s.max) << ", \"mean\": " << num(s.mean)
@@ -181,9 +187,10 @@ void jsonSet(std::ostream& out, const CrossValidation& cv) {
         << ", \"additive_on\": " << num(r.additiveChoice.on)
         << ", \"probabilistic_temperature\": " << num(r.probabilisticChoice.temperature)
         << ", \"probabilistic_on\": " << num(r.probabilisticChoice.on)
-        << ", \"inner_f1_additive\": " << num(r.innerAdditiveF1)
-        << ", \"inner_f1_probabilistic\": " << num(r.innerProbabilisticF1) << ",\n       \"scores\": ";
-    jsonModes(out, r.baseline, r.additive, r.probabilistic, cv, "       ");
+        << ", \"detector_on\": " << num(r.detectorOn) << ", \"inner_f1_additive\": " << num(r.innerAdditiveF1)
+        << ", \"inner_f1_probabilistic\": " << num(r.innerProbabilisticF1)
+        << ", \"inner_f1_detector\": " << num(r.innerDetectorF1) << ",\n       \"scores\": ";
+    jsonModes(out, {&r.baseline, &r.additive, &r.probabilistic, &r.detector}, cv, "       ");
     out << "}";
   }
   out << "\n    ],\n    \"anticipation\": [";

@@ -6,6 +6,8 @@
 #include <hammer/learned/pairs.hpp>
 #include <hammer/learned/posterior.hpp>
 
+#include "report.hpp"
+
 namespace HAMMER {
 namespace eval {
 
@@ -104,6 +106,84 @@ std::vector<Event> learnedEvents(const LearnedTrace& trace, const learned::Model
   std::vector<std::vector<double>>& s = scores ? *scores : local;
   learnedScores(trace, mode, decision, s);
   return triggerEvents(trace, s, models, decision);
+}
+
+std::vector<int> detectorClasses(const learned::Demonstration& demo, const learned::ModelSet& models) {
+  const std::size_t n = demo.features.size();
+  std::vector<int> classes(n, 0);
+  auto classOf = [&](int label) {
+    for (std::size_t g = 0; g < models.gestures.size(); ++g) {
+      if (models.gestures[g].label == label) return int(g) + 1;
+    }
+    return 0;
+  };
+  const bool points = demo.format == learned::DemonstrationFormat::Msrc12;
+  const std::size_t margin = kTightTolerance;
+  // Leave out the frames near an instance first, then mark the positives,
+  // so that a neighbour's margin never hides an instance.
+  for (const learned::Instance& i : demo.instances) {
+    const std::size_t first = points ? i.action : i.first, last = points ? i.action : i.last;
+    for (std::size_t f = first > margin ? first - margin : 0; f <= std::min(n - 1, last + margin); ++f)
+      classes[f] = -1;
+  }
+  for (const learned::Instance& i : demo.instances) {
+    const int c = classOf(i.label);
+    // The trigger fires kTriggerDelay frames after the posterior's peak
+    // (moving average, then one frame to see the peak pass): the frames
+    // learned as the action point are moved that much earlier, so that it
+    // fires on the action point, not after it.
+    const std::size_t centre = i.action > kTriggerDelay ? i.action - kTriggerDelay : 0;
+    const std::size_t first =
+        points ? (centre > kDetectorPositiveFrames ? centre - kDetectorPositiveFrames : 0) : i.first;
+    const std::size_t last = points ? centre + kDetectorPositiveFrames : i.last;
+    for (std::size_t f = first; f <= std::min(n - 1, last); ++f) classes[f] = c == 0 ? -1 : c;
+  }
+  return classes;
+}
+
+std::vector<std::vector<double>> detectorInputs(const learned::Demonstration& demo, const LearnedTrace& trace,
+                                                const learned::ModelSet& models) {
+  std::vector<double> phases(models.gestures.size() + 1, 0.0);
+  for (std::size_t g = 0; g < models.gestures.size(); ++g) phases[g + 1] = models.gestures[g].actionPhase;
+  learned::DetectorInput input(models.features.size(), phases);
+  std::vector<std::vector<double>> out;
+  out.reserve(trace.times.size());
+  for (std::size_t f = 0; f < trace.times.size(); ++f)
+    out.push_back(input.next(demo.features[f], trace.logLikelihood[f], trace.progress[f]));
+  return out;
+}
+
+void addDetectorStats(const learned::Demonstration& demo, const std::vector<std::vector<double>>& inputs,
+                      const learned::ModelSet& models, learned::DetectorStats& stats) {
+  const std::vector<int> classes = detectorClasses(demo, models);
+  for (std::size_t f = 0; f < inputs.size(); ++f) {
+    if (classes[f] >= 0) stats.add(inputs[f], std::size_t(classes[f]));
+  }
+}
+
+std::vector<std::vector<double>> detectorPosteriors(const std::vector<std::vector<double>>& inputs,
+                                                    const learned::Detector& detector) {
+  std::vector<std::vector<double>> out(inputs.size());
+  for (std::size_t f = 0; f < inputs.size(); ++f) detector.posterior(inputs[f], out[f]);
+  return out;
+}
+
+std::vector<Event> detectorEvents(const LearnedTrace& trace,
+                                  const std::vector<std::vector<double>>& posteriors,
+                                  const learned::ModelSet& models, double on, double off,
+                                  std::size_t refractoryFrames) {
+  std::vector<bool> reported(models.gestures.size() + 1, false);
+  for (std::size_t g = 0; g < models.gestures.size(); ++g) reported[g + 1] = models.gestures[g].reported;
+  learned::ActionPointTrigger trigger(reported, on, off, refractoryFrames);
+  std::vector<Event> events;
+  for (std::size_t f = 0; f < posteriors.size(); ++f) {
+    const int fired = trigger.update(posteriors[f]);
+    if (fired > 0) {
+      events.push_back({f, trace.times[f], models.gestures[std::size_t(fired) - 1].label,
+                        posteriors[f][std::size_t(fired)]});
+    }
+  }
+  return events;
 }
 
 std::vector<TruthItem> truthOf(const learned::Demonstration& demo, const std::vector<int>& scoredLabels) {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include <hammer/learned/detector.hpp>
 #include <hammer/learned/model_file.hpp>
 #include <hammer/learned/training.hpp>
 
@@ -71,6 +72,38 @@ std::vector<Event> triggerEvents(const LearnedTrace& trace, const std::vector<st
 std::vector<Event> learnedEvents(const LearnedTrace& trace, const learned::ModelSet& models, LearnedMode mode,
                                  const LearnedDecision& decision,
                                  std::vector<std::vector<double>>* scores = nullptr);
+
+/**
+ * The class of every frame of @p demo for training the detector: the
+ * gesture's class (1 + its index in @p models) at its action point
+ * (MSRC-12: within kDetectorPositiveFrames of it; segments: the labelled
+ * run), 0 (none) farther than the scoring tolerance from every instance,
+ * -1 (left out) in between.
+ */
+std::vector<int> detectorClasses(const learned::Demonstration& demo, const learned::ModelSet& models);
+
+/** Frames either side of an MSRC-12 action point that the detector learns as the gesture's. */
+constexpr std::size_t kDetectorPositiveFrames = 3;
+/** Frames from the peak of the detector's posterior to the event (learned::kSmoothingFrames / 2 + 1). */
+constexpr std::size_t kTriggerDelay = learned::kSmoothingFrames / 2 + 1;
+
+/** The detector inputs of every frame of a trace. */
+std::vector<std::vector<double>> detectorInputs(const learned::Demonstration& demo, const LearnedTrace& trace,
+                                                const learned::ModelSet& models);
+
+/** Adds the labelled inputs of one recording to @p stats. */
+void addDetectorStats(const learned::Demonstration& demo, const std::vector<std::vector<double>>& inputs,
+                      const learned::ModelSet& models, learned::DetectorStats& stats);
+
+/** The detector's per-frame posterior over its classes. */
+std::vector<std::vector<double>> detectorPosteriors(const std::vector<std::vector<double>>& inputs,
+                                                    const learned::Detector& detector);
+
+/** The events of the detector's trigger on @p posteriors with levels @p on, @p off. */
+std::vector<Event> detectorEvents(const LearnedTrace& trace,
+                                  const std::vector<std::vector<double>>& posteriors,
+                                  const learned::ModelSet& models, double on, double off,
+                                  std::size_t refractoryFrames);
 
 /** The ground truth of a demonstration as hammer-eval scores it (strike labels for PRECOG). */
 std::vector<TruthItem> truthOf(const learned::Demonstration& demo, const std::vector<int>& scoredLabels);

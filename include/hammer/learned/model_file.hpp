@@ -31,6 +31,7 @@
 #include <vector>
 
 #include <hammer/errors.hpp>
+#include <hammer/learned/detector.hpp>
 
 namespace HAMMER {
 namespace learned {
@@ -118,6 +119,11 @@ struct ModelSet {
   DecisionParameters decision;
   NullModel null;
   std::vector<GestureTemplate> gestures;
+  /**
+   * The action-point detector over the pairs (detector.hpp): classes none,
+   * then one per gesture in order. Empty when the file has none (version 1).
+   */
+  Detector detector;
 };
 
 /**

@@ -1,0 +1,146 @@
+#pragma once
+/** @file
+ * The discriminative layer over the learned pairs: an action-point
+ * detector learned from the training people's recordings.
+ *
+ * The generative pairs (pairs.hpp) say how well each gesture's template
+ * explains the recent frames; they do not learn what separates one gesture
+ * from another, nor where in the movement people place the action point.
+ * The detector does: for every frame it reads
+ *
+ *     x_t, x_t - x_{t-6}, x_t - x_{t-15}         body-normalised features now and their change
+ *     per gesture pair m:                           (clipped log-likelihood ratio to the null pair)
+ *       sum over the last 5 and 20 frames of log p(x|m) - log p(x|null)
+ *       progress_m and -|progress_m - action phase_m|
+ *       log of the posterior over the pairs (posterior.hpp, fixed temperature 0.05)
+ *
+ * and gives a posterior over "no action point here" and one class per
+ * gesture (linear discriminant analysis: class means, one covariance
+ * shared by the classes, shrunk towards its diagonal). It is trained on
+ * frames labelled from the demonstrations: a gesture's class near its
+ * action point, "none" far from every action point, and the frames in
+ * between left out.
+ *
+ * ActionPointTrigger fires a reported gesture once per instance: when its
+ * detector posterior has reached the firing level and has just passed its
+ * peak; it re-arms when the posterior falls below the re-arming level.
+ *
+ * Thread safety: plain objects, one thread at a time; a Detector is
+ * immutable once fitted and may be shared.
+ */
+#include <cstddef>
+#include <deque>
+#include <vector>
+
+#include <hammer/learned/posterior.hpp>
+
+namespace HAMMER {
+namespace learned {
+
+/** Builds the detector's input vector frame by frame (see the file comment). */
+class DetectorInput {
+ public:
+  /**
+   * @param dims features per frame
+   * @param actionPhases per pair, null first (its entry is ignored)
+   */
+  DetectorInput(std::size_t dims, std::vector<double> actionPhases);
+  /**
+   * The input of this frame: @p features of the frame, @p logLikelihoods
+   * and @p progress per pair (null first), as the pairs gave them.
+   */
+  const std::vector<double>& next(const std::vector<double>& features,
+                                  const std::vector<double>& logLikelihoods,
+                                  const std::vector<double>& progress);
+  /** Length of the input vector. */
+  std::size_t size() const { return size_; }
+  /** Length of the input vector for @p dims features and @p pairs pairs (null included). */
+  static std::size_t sizeFor(std::size_t dims, std::size_t pairs);
+  void reset();
+
+ private:
+  std::size_t dims_, size_;
+  std::vector<double> actionPhases_;
+  std::deque<std::vector<double>> features_;  // the last 16 frames, newest last
+  std::deque<std::vector<double>> ratios_;    // the last 20 clipped log-likelihood ratios
+  PairPosterior posterior_;
+  std::vector<double> out_;
+};
+
+/** Defaults of fitDetector() (docs/learning.md). */
+constexpr double kDetectorClassWeight = 0.0;
+constexpr double kDetectorShrinkage = 0.1;
+
+/** Sufficient statistics of labelled detector inputs (per class: count, sum, scatter). */
+class DetectorStats {
+ public:
+  DetectorStats() = default;
+  DetectorStats(std::size_t classes, std::size_t dims);
+  /** Adds one input of class @p cls (0: none). */
+  void add(const std::vector<double>& input, std::size_t cls);
+  /** Adds the statistics of @p other (same shape). */
+  void merge(const DetectorStats& other);
+  std::size_t classes() const { return count_.size(); }
+  std::size_t dims() const { return dims_; }
+  double count(std::size_t cls) const { return count_[cls]; }
+
+ private:
+  friend struct DetectorFitter;
+  std::size_t dims_ = 0;
+  std::vector<double> count_;
+  std::vector<std::vector<double>> sum_;      // per class, dims
+  std::vector<std::vector<double>> scatter_;  // per class, dims x dims: sum x x^T (lower triangle)
+};
+
+/**
+ * A fitted detector: one Gaussian per class over the input (regularised
+ * discriminant analysis), the posterior by Bayes' rule.
+ */
+struct Detector {
+  std::size_t classes = 0, dims = 0;
+  std::vector<double> means;      ///< classes x dims
+  std::vector<double> factors;    ///< per class, the lower Cholesky factor of its covariance (dims x dims)
+  std::vector<double> constants;  ///< per class: log prior - log det(covariance) / 2
+  /** Firing and re-arming levels of the posterior, and the refractory period (frames). */
+  double on = 0.9, off = 0.6;
+  std::size_t refractoryFrames = 15;
+  bool empty() const { return classes == 0; }
+  /** The posterior over the classes of @p input into @p out. @throws UsageError on a wrong size */
+  void posterior(const std::vector<double>& input, std::vector<double>& out) const;
+};
+
+/**
+ * Fits the detector. Each class's covariance is
+ * w Σ_c + (1 − w) Σ_pooled (regularised discriminant analysis: w = 0 is
+ * linear discriminant analysis), its off-diagonal entries then shrunk by
+ * (1 − λ) towards the diagonal; priors are the class counts.
+ * @param classWeight w in [0, 1]
+ * @param shrinkage λ in [0, 1]
+ * @throws UsageError if a class has fewer than two examples or the shapes disagree
+ */
+Detector fitDetector(const DetectorStats& stats, double classWeight = kDetectorClassWeight,
+                     double shrinkage = kDetectorShrinkage);
+
+/** Frames of the moving average ActionPointTrigger smooths the posterior with. */
+constexpr std::size_t kSmoothingFrames = 5;
+
+/** Events from the detector's posterior (see the file comment). */
+class ActionPointTrigger {
+ public:
+  /** @param reported per class: whether it fires (class 0, none, never does) */
+  ActionPointTrigger(std::vector<bool> reported, double on, double off, std::size_t refractoryFrames);
+  /** One frame. @return the class that fires at this frame, or -1 */
+  int update(const std::vector<double>& posterior);
+
+ private:
+  std::vector<bool> reported_;
+  double on_, off_;
+  std::size_t refractory_;
+  std::vector<bool> armed_;
+  std::vector<double> peak_;  // the highest posterior since it reached the level; -1 below it
+  std::deque<std::vector<double>> recent_;
+  std::size_t sinceEvent_;  // frames since the last event of any gesture
+};
+
+}  // namespace learned
+}  // namespace HAMMER

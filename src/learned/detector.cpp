@@ -1,0 +1,303 @@
+#include <hammer/learned/detector.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <hammer/errors.hpp>
+#include <hammer/learned/posterior.hpp>
+
+namespace HAMMER {
+namespace learned {
+
+namespace {
+
+// Offsets (frames) of the feature changes, and the windows (frames) of the
+// log-likelihood ratio sums: about 0.2 s and 0.5 s at 30 Hz, the scale of
+// the last part of an approach; fixed a priori.
+constexpr std::size_t kShortOffset = 6, kLongOffset = 15;
+constexpr std::size_t kShortWindow = 5, kLongWindow = 20;
+// One mis-tracked frame can make a log-likelihood ratio of thousands; the
+// detector weighs evidence, so a frame counts for at most this much.
+constexpr double kRatioClip = 30.0;
+// The posterior over the pairs (posterior.hpp) the detector reads: the
+// default transition prior and a temperature from the middle of the grid
+// the probabilistic mode is tuned on; its logarithm floored, so that one
+// confident frame does not dominate.
+constexpr double kInputSwitchProbability = 1.0 / 30.0;
+constexpr double kInputTemperature = 0.05;
+constexpr double kMinPosterior = 1e-6;
+
+}  // namespace
+
+DetectorInput::DetectorInput(std::size_t dims, std::vector<double> actionPhases)
+    : dims_(dims),
+      size_(sizeFor(dims, actionPhases.size())),
+      actionPhases_(std::move(actionPhases)),
+      posterior_(std::max<std::size_t>(1, actionPhases_.size()), kInputSwitchProbability, kInputTemperature) {
+  out_.resize(size_);
+}
+
+std::size_t DetectorInput::sizeFor(std::size_t dims, std::size_t pairs) {
+  return 3 * dims + 5 * (pairs > 0 ? pairs - 1 : 0);
+}
+
+void DetectorInput::reset() {
+  features_.clear();
+  ratios_.clear();
+  posterior_.reset();
+}
+
+const std::vector<double>& DetectorInput::next(const std::vector<double>& features,
+                                               const std::vector<double>& logLikelihoods,
+                                               const std::vector<double>& progress) {
+  const std::size_t pairs = actionPhases_.size();
+  if (features.size() != dims_ || logLikelihoods.size() != pairs || progress.size() != pairs) {
+    throw UsageError("DetectorInput: " + std::to_string(features.size()) + " features, " +
+                     std::to_string(logLikelihoods.size()) + " log-likelihoods and " +
+                     std::to_string(progress.size()) + " progress values for " + std::to_string(dims_) +
+                     " features and " + std::to_string(pairs) + " pairs");
+  }
+  features_.push_back(features);
+  if (features_.size() > kLongOffset + 1) features_.pop_front();
+  std::vector<double> ratio(pairs > 0 ? pairs - 1 : 0);
+  for (std::size_t m = 1; m < pairs; ++m) {
+    const double r = logLikelihoods[m] - logLikelihoods[0];
+    ratio[m - 1] = std::isfinite(r) ? std::max(-kRatioClip, std::min(kRatioClip, r))
+                                    : (r > 0 ? kRatioClip : -kRatioClip);
+  }
+  ratios_.push_back(std::move(ratio));
+  if (ratios_.size() > kLongWindow) ratios_.pop_front();
+
+  const std::vector<double>& pairPosterior = posterior_.update(logLikelihoods);
+  // Before enough history, the oldest frame stands in for the missing ones.
+  const std::size_t n = features_.size();
+  const std::vector<double>& shortAgo = features_[n > kShortOffset ? n - 1 - kShortOffset : 0];
+  const std::vector<double>& longAgo = features_.front();
+  std::size_t o = 0;
+  for (std::size_t d = 0; d < dims_; ++d) out_[o++] = features[d];
+  for (std::size_t d = 0; d < dims_; ++d) out_[o++] = features[d] - shortAgo[d];
+  for (std::size_t d = 0; d < dims_; ++d) out_[o++] = features[d] - longAgo[d];
+  for (std::size_t m = 1; m < pairs; ++m) {
+    double shortSum = 0, longSum = 0;
+    const std::size_t r = ratios_.size();
+    for (std::size_t i = 0; i < r; ++i) {
+      const double v = ratios_[i][m - 1];
+      longSum += v;
+      if (i + kShortWindow >= r) shortSum += v;
+    }
+    out_[o++] = shortSum;
+    out_[o++] = longSum;
+    out_[o++] = progress[m];
+    out_[o++] = -std::abs(progress[m] - actionPhases_[m]);
+    out_[o++] = std::log(std::max(pairPosterior[m], kMinPosterior));
+  }
+  return out_;
+}
+
+DetectorStats::DetectorStats(std::size_t classes, std::size_t dims)
+    : dims_(dims),
+      count_(classes, 0.0),
+      sum_(classes, std::vector<double>(dims, 0.0)),
+      scatter_(classes, std::vector<double>(dims * dims, 0.0)) {}
+
+void DetectorStats::add(const std::vector<double>& input, std::size_t cls) {
+  if (input.size() != dims_ || cls >= count_.size()) {
+    throw UsageError("DetectorStats: an input of " + std::to_string(input.size()) + " values of class " +
+                     std::to_string(cls) + " for " + std::to_string(dims_) + " values and " +
+                     std::to_string(count_.size()) + " classes");
+  }
+  count_[cls] += 1;
+  std::vector<double>& s = sum_[cls];
+  std::vector<double>& q = scatter_[cls];
+  for (std::size_t i = 0; i < dims_; ++i) {
+    s[i] += input[i];
+    double* row = &q[i * dims_];
+    const double xi = input[i];
+    // Lower triangle only; fitDetector mirrors it.
+    for (std::size_t j = 0; j <= i; ++j) row[j] += xi * input[j];
+  }
+}
+
+void DetectorStats::merge(const DetectorStats& other) {
+  if (other.dims_ != dims_ || other.count_.size() != count_.size())
+    throw UsageError("DetectorStats: merging statistics of another shape");
+  for (std::size_t c = 0; c < count_.size(); ++c) {
+    count_[c] += other.count_[c];
+    for (std::size_t i = 0; i < dims_; ++i) sum_[c][i] += other.sum_[c][i];
+    for (std::size_t i = 0; i < scatter_[c].size(); ++i) scatter_[c][i] += other.scatter_[c][i];
+  }
+}
+
+namespace {
+
+// Lower Cholesky factor of the symmetric D x D @p a, in place; false if not positive definite.
+bool cholesky(std::vector<double>& a, std::size_t D) {
+  for (std::size_t i = 0; i < D; ++i) {
+    for (std::size_t j = 0; j <= i; ++j) {
+      double v = a[i * D + j];
+      for (std::size_t k = 0; k < j; ++k) v -= a[i * D + k] * a[j * D + k];
+      if (i == j) {
+        if (!(v > 0)) return false;
+        a[i * D + i] = std::sqrt(v);
+      } else {
+        a[i * D + j] = v / a[j * D + j];
+      }
+    }
+  }
+  for (std::size_t i = 0; i < D; ++i) {
+    for (std::size_t j = i + 1; j < D; ++j) a[i * D + j] = 0;
+  }
+  return true;
+}
+
+}  // namespace
+
+struct DetectorFitter {
+  static Detector fit(const DetectorStats& s, double classWeight, double shrinkage) {
+    const std::size_t C = s.count_.size(), D = s.dims_;
+    if (C < 2 || D == 0) throw UsageError("fitDetector: needs two classes or more and a non-empty input");
+    if (!(shrinkage >= 0 && shrinkage <= 1) || !(classWeight >= 0 && classWeight <= 1))
+      throw UsageError("fitDetector: the class weight and the shrinkage must lie in [0, 1]");
+    double total = 0;
+    for (std::size_t c = 0; c < C; ++c) {
+      if (!(s.count_[c] > 1))
+        throw UsageError("fitDetector: class " + std::to_string(c) + " has fewer than two labelled frames");
+      total += s.count_[c];
+    }
+    // Within-class scatter of each class (full matrices), and their pooled covariance.
+    std::vector<std::vector<double>> within(C, std::vector<double>(D * D, 0.0));
+    std::vector<double> pooled(D * D, 0.0);
+    for (std::size_t c = 0; c < C; ++c) {
+      const std::vector<double>& sum = s.sum_[c];
+      for (std::size_t i = 0; i < D; ++i) {
+        for (std::size_t j = 0; j <= i; ++j) {
+          const double v = s.scatter_[c][i * D + j] - sum[i] * sum[j] / s.count_[c];
+          within[c][i * D + j] = within[c][j * D + i] = v;
+          pooled[i * D + j] += v;
+        }
+      }
+    }
+    for (std::size_t i = 0; i < D; ++i) {
+      for (std::size_t j = 0; j <= i; ++j) pooled[j * D + i] = pooled[i * D + j] /= (total - double(C));
+    }
+    double meanDiag = 0;
+    for (std::size_t i = 0; i < D; ++i) meanDiag += pooled[i * D + i];
+    meanDiag = std::max(meanDiag / double(D), 1e-12);
+
+    Detector d;
+    d.classes = C;
+    d.dims = D;
+    d.means.resize(C * D);
+    d.factors.resize(C * D * D);
+    d.constants.resize(C);
+    for (std::size_t c = 0; c < C; ++c) {
+      std::vector<double> cov(D * D);
+      for (std::size_t k = 0; k < D * D; ++k)
+        cov[k] = classWeight * within[c][k] / (s.count_[c] - 1) + (1 - classWeight) * pooled[k];
+      for (std::size_t i = 0; i < D; ++i) {
+        for (std::size_t j = 0; j < D; ++j) {
+          if (i != j) cov[i * D + j] *= 1.0 - shrinkage;
+        }
+        // A feature constant within the class gets a tiny variance, not none.
+        cov[i * D + i] = std::max(cov[i * D + i], 1e-6 * meanDiag);
+      }
+      if (!cholesky(cov, D))
+        throw UsageError("fitDetector: the covariance of class " + std::to_string(c) +
+                         " is not positive definite");
+      double logDet = 0;
+      for (std::size_t i = 0; i < D; ++i) logDet += 2 * std::log(cov[i * D + i]);
+      for (std::size_t i = 0; i < D; ++i) d.means[c * D + i] = s.sum_[c][i] / s.count_[c];
+      std::copy(cov.begin(), cov.end(), d.factors.begin() + long(c * D * D));
+      d.constants[c] = -0.5 * logDet + std::log(s.count_[c] / total);
+    }
+    return d;
+  }
+};
+
+Detector fitDetector(const DetectorStats& stats, double classWeight, double shrinkage) {
+  return DetectorFitter::fit(stats, classWeight, shrinkage);
+}
+
+void Detector::posterior(const std::vector<double>& input, std::vector<double>& out) const {
+  if (input.size() != dims) {
+    throw UsageError("Detector: an input of " + std::to_string(input.size()) + " values for " +
+                     std::to_string(dims));
+  }
+  out.resize(classes);
+  std::vector<double> y(dims);
+  double best = -std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < classes; ++c) {
+    // |L^-1 (x - mu)|^2 by forward substitution.
+    const double* L = &factors[c * dims * dims];
+    const double* mu = &means[c * dims];
+    double q = 0;
+    for (std::size_t i = 0; i < dims; ++i) {
+      double v = input[i] - mu[i];
+      const double* row = L + i * dims;
+      for (std::size_t k = 0; k < i; ++k) v -= row[k] * y[k];
+      y[i] = v / row[i];
+      q += y[i] * y[i];
+    }
+    out[c] = constants[c] - 0.5 * q;
+    best = std::max(best, out[c]);
+  }
+  double sum = 0;
+  for (double& v : out) {
+    v = std::isfinite(v - best) ? std::exp(v - best) : 0.0;
+    sum += v;
+  }
+  for (double& v : out) v /= sum;
+}
+
+ActionPointTrigger::ActionPointTrigger(std::vector<bool> reported, double on, double off,
+                                       std::size_t refractoryFrames)
+    : reported_(std::move(reported)),
+      on_(on),
+      off_(off),
+      refractory_(refractoryFrames),
+      armed_(reported_.size(), true),
+      peak_(reported_.size(), -1.0),
+      sinceEvent_(std::numeric_limits<std::size_t>::max() / 2) {}
+
+int ActionPointTrigger::update(const std::vector<double>& posterior) {
+  if (posterior.size() != reported_.size())
+    throw UsageError("ActionPointTrigger: one posterior value per class is needed");
+  // A causal moving average: one frame's posterior jitters, and each jitter
+  // would be a peak of its own.
+  recent_.push_back(posterior);
+  if (recent_.size() > kSmoothingFrames) recent_.pop_front();
+  ++sinceEvent_;
+  int fired = -1;
+  double firedPeak = -1;
+  for (std::size_t c = 1; c < reported_.size(); ++c) {
+    if (!reported_[c]) continue;
+    double p = 0;
+    for (const std::vector<double>& r : recent_) p += r[c];
+    p /= double(recent_.size());
+    if (p < off_) {
+      armed_[c] = true;
+      peak_[c] = -1;
+    }
+    if (!armed_[c]) continue;
+    if (p >= on_ && p >= peak_[c]) {
+      peak_[c] = p;
+    } else if (peak_[c] >= on_) {
+      // The posterior has passed its peak: the action point was the last
+      // frame. One action at a time: of several gestures peaking together,
+      // the highest peak fires and the others are spent.
+      armed_[c] = false;
+      if (sinceEvent_ > refractory_ && peak_[c] > firedPeak) {
+        fired = int(c);
+        firedPeak = peak_[c];
+      }
+      peak_[c] = -1;
+    }
+  }
+  if (fired >= 0) sinceEvent_ = 0;
+  return fired;
+}
+
+}  // namespace learned
+}  // namespace HAMMER
