@@ -56,8 +56,11 @@ TEST(EvalDevelopment, Msrc12LeaveOneSubjectOut) {
   // Every action point is scored once, in the fold that held its subject out.
   EXPECT_EQ(cv.probabilistic.tight.items(), 743u);
   EXPECT_EQ(cv.baseline.tight.items(), 743u);
-  EXPECT_GE(cv.probabilistic.tight.macroF1(), 0.60);
-  EXPECT_GE(cv.additive.tight.macroF1(), 0.58);
+  EXPECT_EQ(cv.detector.tight.items(), 743u);
+  EXPECT_GE(cv.detector.tight.macroF1(), 0.67);
+  EXPECT_LT(cv.detector.tight.falsePositivesPerMinute(), 4.2);
+  EXPECT_GE(cv.probabilistic.tight.macroF1(), 0.64);
+  EXPECT_GE(cv.additive.tight.macroF1(), 0.63);
   EXPECT_GE(cv.probabilistic.loose.truePositives(), cv.probabilistic.tight.truePositives());
 }
 
@@ -68,7 +71,8 @@ TEST(EvalDevelopment, PrecogLeaveOnePersonOut) {
   const CrossValidation& cv = run.precog;
   ASSERT_EQ(cv.subjects.size(), 4u);
   EXPECT_EQ(cv.probabilistic.tight.items(), 48u);
-  EXPECT_GE(cv.probabilistic.tight.macroF1(), 0.45);
+  EXPECT_GE(cv.probabilistic.tight.macroF1(), 0.48);
+  EXPECT_GE(cv.detector.tight.macroF1(), 0.50);
 }
 
 TEST(EvalDevelopment, ResultsDoNotDependOnTheThreadCount) {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <hammer/core.hpp>
+#include <hammer/learned/detector.hpp>
 #include <hammer/learned/model_file.hpp>
 #include <hammer/learned/pairs.hpp>
 #include <hammer/learned/posterior.hpp>
@@ -209,6 +210,163 @@ TEST(EventTrigger, FiresOncePerCrossingWithHysteresisAndProgress) {
   // A pair that does not lead never fires; the null pair never fires.
   EventTrigger u({-1.0, 0.8}, o);
   EXPECT_EQ(u.update({0.9, 0.7}, {1.0, 1.0}), -1);
+}
+
+namespace {
+
+// Synthetic detector data: class c (0..2) centred at (2c, -c) with unit
+// noise in both inputs, drawn from a fixed linear congruential sequence.
+DetectorStats threeClasses(std::size_t perClass, unsigned seed) {
+  DetectorStats stats(3, 2);
+  unsigned state = seed;
+  auto uniform = [&state]() {
+    state = state * 1103515245u + 12345u;
+    return double((state >> 8) & 0xffff) / 65536.0 - 0.5;
+  };
+  for (std::size_t i = 0; i < perClass; ++i) {
+    for (std::size_t c = 0; c < 3; ++c) stats.add({2.0 * double(c) + uniform(), -double(c) + uniform()}, c);
+  }
+  return stats;
+}
+
+// A model set with a detector fitted to threeClasses, shaped for raiseModels() plus a second gesture.
+ModelSet modelsWithDetector() {
+  ModelSet m = raiseModels();
+  GestureTemplate lower = m.gestures[0];
+  lower.name = "lower";
+  lower.label = 4;
+  m.gestures.push_back(lower);
+  const std::size_t inputs = DetectorInput::sizeFor(1, 3);
+  DetectorStats stats(3, inputs);
+  unsigned state = 7;
+  for (std::size_t i = 0; i < 200; ++i) {
+    std::vector<double> x(inputs);
+    for (double& v : x) {
+      state = state * 1103515245u + 12345u;
+      v = double((state >> 8) & 0xffff) / 65536.0;
+    }
+    x[0] += double(i % 3);
+    stats.add(x, i % 3);
+  }
+  m.detector = fitDetector(stats);
+  m.detector.on = 0.9;
+  m.detector.off = 0.5;
+  return m;
+}
+
+}  // namespace
+
+TEST(Detector, SeparatesClassesAndMergesStatistics) {
+  const DetectorStats stats = threeClasses(300, 1);
+  const Detector d = fitDetector(stats);
+  ASSERT_EQ(d.classes, 3u);
+  std::vector<double> p;
+  for (std::size_t c = 0; c < 3; ++c) {
+    d.posterior({2.0 * double(c), -double(c)}, p);
+    ASSERT_EQ(p.size(), 3u);
+    EXPECT_NEAR(p[0] + p[1] + p[2], 1.0, 1e-12);
+    EXPECT_GT(p[c], 0.95) << "class " << c;
+  }
+  // Statistics merged from two halves fit the same detector as all at once.
+  DetectorStats a = threeClasses(150, 1), b = threeClasses(150, 99), all = threeClasses(150, 1);
+  all.merge(b);
+  a.merge(b);
+  const Detector x = fitDetector(a), y = fitDetector(all);
+  ASSERT_EQ(x.weights.size(), y.weights.size());
+  for (std::size_t i = 0; i < x.weights.size(); ++i) EXPECT_DOUBLE_EQ(x.weights[i], y.weights[i]);
+  EXPECT_THROW(fitDetector(stats, 1.5), UsageError);
+  // A class without examples cannot be fitted; a wrong input size is refused.
+  EXPECT_THROW(fitDetector(DetectorStats(3, 2)), UsageError);
+  EXPECT_THROW(d.posterior({1.0}, p), UsageError);
+  DetectorStats s(3, 2);
+  EXPECT_THROW(s.add({1.0, 2.0}, 3), UsageError);
+}
+
+TEST(Detector, InputsFollowTheFeaturesAndThePairs) {
+  DetectorInput input(1, {0.0, 0.8});
+  ASSERT_EQ(input.size(), DetectorInput::sizeFor(1, 2));
+  ASSERT_EQ(input.size(), 3u + 5u);
+  const std::vector<double>* out = nullptr;
+  for (int f = 0; f <= 15; ++f) out = &input.next({double(f)}, {0.0, 1.0}, {0.0, 0.5});
+  // x, x - x(t-6), x - x(t-15); then the ratio sums over 5 and 20 frames
+  // (16 frames so far), progress, distance to the action phase, log posterior.
+  EXPECT_DOUBLE_EQ((*out)[0], 15.0);
+  EXPECT_DOUBLE_EQ((*out)[1], 6.0);
+  EXPECT_DOUBLE_EQ((*out)[2], 15.0);
+  EXPECT_DOUBLE_EQ((*out)[3], 5.0);
+  EXPECT_DOUBLE_EQ((*out)[4], 16.0);
+  EXPECT_DOUBLE_EQ((*out)[5], 0.5);
+  EXPECT_NEAR((*out)[6], -0.3, 1e-12);
+  EXPECT_LT((*out)[7], 0.0);
+  // A ratio of thousands (a mis-tracked frame) counts for at most 30.
+  DetectorInput clipped(1, {0.0, 0.8});
+  out = &clipped.next({0.0}, {0.0, -5000.0}, {0.0, 0.0});
+  EXPECT_DOUBLE_EQ((*out)[3], -30.0);
+  EXPECT_THROW(clipped.next({0.0, 1.0}, {0.0, 0.0}, {0.0, 0.0}), UsageError);
+}
+
+TEST(Detector, TriggerFiresOnceJustAfterThePeak) {
+  ActionPointTrigger t({false, true, true}, 0.6, 0.3, 5);
+  // The smoothed posterior of class 1 rises, peaks and falls (5-frame mean).
+  const std::vector<double> rise = {0.0, 0.9, 0.9, 0.9, 0.9, 0.95, 0.5, 0.4, 0.1, 0.0, 0.0, 0.0};
+  std::vector<int> fired;
+  for (double v : rise) fired.push_back(t.update({1.0 - v, v, 0.0}));
+  int events = 0;
+  std::size_t at = 0;
+  for (std::size_t f = 0; f < fired.size(); ++f) {
+    if (fired[f] >= 0) {
+      ++events;
+      at = f;
+      EXPECT_EQ(fired[f], 1);
+    }
+  }
+  EXPECT_EQ(events, 1);
+  // The smoothed value peaks at frame 5 (0.91, the mean of frames 1-5) and falls at frame 6 (0.83).
+  EXPECT_EQ(at, 6u);
+  // Class 0 (none) never fires, even when certain.
+  ActionPointTrigger u({false, true}, 0.6, 0.3, 5);
+  for (int f = 0; f < 10; ++f) EXPECT_EQ(u.update({1.0, 0.0}), -1);
+}
+
+TEST(ModelFile, DetectorRoundTripAndOlderVersions) {
+  const ModelSet m = modelsWithDetector();
+  std::stringstream file;
+  writeModelSet(file, m);
+  EXPECT_EQ(file.str().rfind("hammer-gesture-models 2\n", 0), 0u);
+  const ModelSet r = readModelSet(file, "memory");
+  ASSERT_FALSE(r.detector.empty());
+  EXPECT_EQ(r.detector.classes, 3u);
+  EXPECT_DOUBLE_EQ(r.detector.on, 0.9);
+  std::vector<double> x(r.detector.dims, 0.5), p, q;
+  m.detector.posterior(x, p);
+  r.detector.posterior(x, q);
+  for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR(p[c], q[c], 1e-6);
+  // A version 1 file (no detector) still reads.
+  std::stringstream v2;
+  writeModelSet(v2, raiseModels());
+  std::string text = v2.str();
+  text.replace(0, std::string("hammer-gesture-models 2").size(), "hammer-gesture-models 1");
+  std::istringstream v1(text);
+  const ModelSet old = readModelSet(v1, "old.txt");
+  EXPECT_EQ(old.version, 1);
+  EXPECT_TRUE(old.detector.empty());
+  // A version 1 file cannot carry a detector section.
+  std::string withDetector = file.str();
+  withDetector.replace(0, std::string("hammer-gesture-models 2").size(), "hammer-gesture-models 1");
+  std::istringstream bad(withDetector);
+  EXPECT_THROW(readModelSet(bad, "bad.txt"), ParseError);
+  // A detector of the wrong shape names its line.
+  std::string shape = file.str();
+  const std::size_t at = shape.find("inputs ");
+  shape.replace(at, shape.find(' ', at + 7) - at, "inputs 3");
+  std::istringstream wrong(shape);
+  try {
+    readModelSet(wrong, "shape.txt");
+    FAIL() << "a detector of the wrong shape was accepted";
+  } catch (const ParseError& e) {
+    EXPECT_GT(e.line(), 1u);
+    EXPECT_NE(std::string(e.what()).find("inputs"), std::string::npos);
+  }
 }
 
 TEST(Training, LearnsTimeNormalisedTemplatesAndTheNullPair) {

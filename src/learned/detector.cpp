@@ -100,7 +100,7 @@ DetectorStats::DetectorStats(std::size_t classes, std::size_t dims)
     : dims_(dims),
       count_(classes, 0.0),
       sum_(classes, std::vector<double>(dims, 0.0)),
-      scatter_(classes, std::vector<double>(dims * dims, 0.0)) {}
+      scatter_(dims * dims, 0.0) {}
 
 void DetectorStats::add(const std::vector<double>& input, std::size_t cls) {
   if (input.size() != dims_ || cls >= count_.size()) {
@@ -110,10 +110,9 @@ void DetectorStats::add(const std::vector<double>& input, std::size_t cls) {
   }
   count_[cls] += 1;
   std::vector<double>& s = sum_[cls];
-  std::vector<double>& q = scatter_[cls];
   for (std::size_t i = 0; i < dims_; ++i) {
     s[i] += input[i];
-    double* row = &q[i * dims_];
+    double* row = &scatter_[i * dims_];
     const double xi = input[i];
     // Lower triangle only; fitDetector mirrors it.
     for (std::size_t j = 0; j <= i; ++j) row[j] += xi * input[j];
@@ -126,8 +125,8 @@ void DetectorStats::merge(const DetectorStats& other) {
   for (std::size_t c = 0; c < count_.size(); ++c) {
     count_[c] += other.count_[c];
     for (std::size_t i = 0; i < dims_; ++i) sum_[c][i] += other.sum_[c][i];
-    for (std::size_t i = 0; i < scatter_[c].size(); ++i) scatter_[c][i] += other.scatter_[c][i];
   }
+  for (std::size_t i = 0; i < scatter_.size(); ++i) scatter_[i] += other.scatter_[i];
 }
 
 namespace {
@@ -146,78 +145,77 @@ bool cholesky(std::vector<double>& a, std::size_t D) {
       }
     }
   }
-  for (std::size_t i = 0; i < D; ++i) {
-    for (std::size_t j = i + 1; j < D; ++j) a[i * D + j] = 0;
-  }
   return true;
+}
+
+// Solves L L^T w = b for the lower factor L of cholesky().
+void solve(const std::vector<double>& L, std::size_t D, const std::vector<double>& b, double* w) {
+  std::vector<double> y(D);
+  for (std::size_t i = 0; i < D; ++i) {
+    double v = b[i];
+    for (std::size_t k = 0; k < i; ++k) v -= L[i * D + k] * y[k];
+    y[i] = v / L[i * D + i];
+  }
+  for (std::size_t i = D; i-- > 0;) {
+    double v = y[i];
+    for (std::size_t k = i + 1; k < D; ++k) v -= L[k * D + i] * w[k];
+    w[i] = v / L[i * D + i];
+  }
 }
 
 }  // namespace
 
 struct DetectorFitter {
-  static Detector fit(const DetectorStats& s, double classWeight, double shrinkage) {
+  static Detector fit(const DetectorStats& s, double shrinkage) {
     const std::size_t C = s.count_.size(), D = s.dims_;
     if (C < 2 || D == 0) throw UsageError("fitDetector: needs two classes or more and a non-empty input");
-    if (!(shrinkage >= 0 && shrinkage <= 1) || !(classWeight >= 0 && classWeight <= 1))
-      throw UsageError("fitDetector: the class weight and the shrinkage must lie in [0, 1]");
+    if (!(shrinkage >= 0 && shrinkage <= 1))
+      throw UsageError("fitDetector: the shrinkage must lie in [0, 1]");
     double total = 0;
     for (std::size_t c = 0; c < C; ++c) {
       if (!(s.count_[c] > 1))
         throw UsageError("fitDetector: class " + std::to_string(c) + " has fewer than two labelled frames");
       total += s.count_[c];
     }
-    // Within-class scatter of each class (full matrices), and their pooled covariance.
-    std::vector<std::vector<double>> within(C, std::vector<double>(D * D, 0.0));
-    std::vector<double> pooled(D * D, 0.0);
-    for (std::size_t c = 0; c < C; ++c) {
-      const std::vector<double>& sum = s.sum_[c];
-      for (std::size_t i = 0; i < D; ++i) {
-        for (std::size_t j = 0; j <= i; ++j) {
-          const double v = s.scatter_[c][i * D + j] - sum[i] * sum[j] / s.count_[c];
-          within[c][i * D + j] = within[c][j * D + i] = v;
-          pooled[i * D + j] += v;
-        }
+    // Pooled within-class covariance: (sum x x^T - sum_c n_c mu_c mu_c^T) / (n - C).
+    std::vector<double> cov(D * D, 0.0);
+    for (std::size_t i = 0; i < D; ++i) {
+      for (std::size_t j = 0; j <= i; ++j) {
+        double between = 0;
+        for (std::size_t c = 0; c < C; ++c) between += s.sum_[c][i] * s.sum_[c][j] / s.count_[c];
+        cov[i * D + j] = cov[j * D + i] = (s.scatter_[i * D + j] - between) / (total - double(C));
       }
     }
-    for (std::size_t i = 0; i < D; ++i) {
-      for (std::size_t j = 0; j <= i; ++j) pooled[j * D + i] = pooled[i * D + j] /= (total - double(C));
-    }
     double meanDiag = 0;
-    for (std::size_t i = 0; i < D; ++i) meanDiag += pooled[i * D + i];
+    for (std::size_t i = 0; i < D; ++i) meanDiag += cov[i * D + i];
     meanDiag = std::max(meanDiag / double(D), 1e-12);
-
+    for (std::size_t i = 0; i < D; ++i) {
+      for (std::size_t j = 0; j < D; ++j) {
+        if (i != j) cov[i * D + j] *= 1.0 - shrinkage;
+      }
+      // A feature constant within every class gets a tiny variance, not none.
+      cov[i * D + i] = std::max(cov[i * D + i], 1e-6 * meanDiag);
+    }
+    if (!cholesky(cov, D)) throw UsageError("fitDetector: the covariance is not positive definite");
     Detector d;
     d.classes = C;
     d.dims = D;
-    d.means.resize(C * D);
-    d.factors.resize(C * D * D);
-    d.constants.resize(C);
+    d.weights.assign(C * D, 0.0);
+    d.bias.assign(C, 0.0);
+    std::vector<double> mu(D);
     for (std::size_t c = 0; c < C; ++c) {
-      std::vector<double> cov(D * D);
-      for (std::size_t k = 0; k < D * D; ++k)
-        cov[k] = classWeight * within[c][k] / (s.count_[c] - 1) + (1 - classWeight) * pooled[k];
-      for (std::size_t i = 0; i < D; ++i) {
-        for (std::size_t j = 0; j < D; ++j) {
-          if (i != j) cov[i * D + j] *= 1.0 - shrinkage;
-        }
-        // A feature constant within the class gets a tiny variance, not none.
-        cov[i * D + i] = std::max(cov[i * D + i], 1e-6 * meanDiag);
-      }
-      if (!cholesky(cov, D))
-        throw UsageError("fitDetector: the covariance of class " + std::to_string(c) +
-                         " is not positive definite");
-      double logDet = 0;
-      for (std::size_t i = 0; i < D; ++i) logDet += 2 * std::log(cov[i * D + i]);
-      for (std::size_t i = 0; i < D; ++i) d.means[c * D + i] = s.sum_[c][i] / s.count_[c];
-      std::copy(cov.begin(), cov.end(), d.factors.begin() + long(c * D * D));
-      d.constants[c] = -0.5 * logDet + std::log(s.count_[c] / total);
+      for (std::size_t i = 0; i < D; ++i) mu[i] = s.sum_[c][i] / s.count_[c];
+      solve(cov, D, mu, &d.weights[c * D]);
+      double quad = 0;
+      for (std::size_t i = 0; i < D; ++i) quad += mu[i] * d.weights[c * D + i];
+      d.bias[c] = -0.5 * quad + std::log(s.count_[c] / total);
     }
     return d;
   }
 };
 
-Detector fitDetector(const DetectorStats& stats, double classWeight, double shrinkage) {
-  return DetectorFitter::fit(stats, classWeight, shrinkage);
+Detector fitDetector(const DetectorStats& stats, double shrinkage) {
+  return DetectorFitter::fit(stats, shrinkage);
 }
 
 void Detector::posterior(const std::vector<double>& input, std::vector<double>& out) const {
@@ -226,22 +224,13 @@ void Detector::posterior(const std::vector<double>& input, std::vector<double>& 
                      std::to_string(dims));
   }
   out.resize(classes);
-  std::vector<double> y(dims);
   double best = -std::numeric_limits<double>::infinity();
   for (std::size_t c = 0; c < classes; ++c) {
-    // |L^-1 (x - mu)|^2 by forward substitution.
-    const double* L = &factors[c * dims * dims];
-    const double* mu = &means[c * dims];
-    double q = 0;
-    for (std::size_t i = 0; i < dims; ++i) {
-      double v = input[i] - mu[i];
-      const double* row = L + i * dims;
-      for (std::size_t k = 0; k < i; ++k) v -= row[k] * y[k];
-      y[i] = v / row[i];
-      q += y[i] * y[i];
-    }
-    out[c] = constants[c] - 0.5 * q;
-    best = std::max(best, out[c]);
+    double v = bias[c];
+    const double* w = &weights[c * dims];
+    for (std::size_t i = 0; i < dims; ++i) v += w[i] * input[i];
+    out[c] = v;
+    best = std::max(best, v);
   }
   double sum = 0;
   for (double& v : out) {

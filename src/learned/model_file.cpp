@@ -113,6 +113,22 @@ void validate(const ModelSet& m) {
       if (&o != &g && o.name == g.name) throw UsageError(what + ": two gestures with this name");
     }
   }
+  if (!m.detector.empty()) {
+    const Detector& det = m.detector;
+    const std::size_t D = DetectorInput::sizeFor(dims, m.gestures.size() + 1);
+    if (det.classes != m.gestures.size() + 1 || det.dims != D || det.weights.size() != det.classes * D ||
+        det.bias.size() != det.classes) {
+      throw UsageError("detector: needs " + std::to_string(m.gestures.size() + 1) + " classes of " +
+                       std::to_string(D) + " inputs");
+    }
+    if (!probability(det.on) || !probability(det.off) || det.off > det.on)
+      throw UsageError("detector: levels out of range (0 <= off <= on <= 1)");
+    for (const std::vector<double>* v : {&det.weights, &det.bias}) {
+      for (double x : *v) {
+        if (!std::isfinite(x)) throw UsageError("detector: weights and biases must be finite");
+      }
+    }
+  }
 }
 
 // ------------------------------------------------------------------ reading
@@ -244,6 +260,48 @@ Gaussian readGaussian(Reader& r, std::size_t dims) {
   return g;
 }
 
+// The detector section (version 2): a header, then per class its bias and weights.
+void readDetector(Reader& r, ModelSet& m) {
+  r.keyword("detector");
+  Detector& d = m.detector;
+  r.keyword("classes");
+  const std::size_t cc = r.column();
+  d.classes = std::size_t(r.integer("a class count", 2, 10000));
+  if (d.classes != m.gestures.size() + 1) r.fail(cc, "the detector needs one class per gesture, and none");
+  r.keyword("inputs");
+  const std::size_t ic = r.column();
+  d.dims = std::size_t(r.integer("an input count", 1, 100000));
+  const std::size_t expected = DetectorInput::sizeFor(m.features.size(), m.gestures.size() + 1);
+  if (d.dims != expected) {
+    r.fail(ic, "the detector of " + std::to_string(m.features.size()) + " features and " +
+                   std::to_string(m.gestures.size()) + " gestures has " + std::to_string(expected) +
+                   " inputs");
+  }
+  r.keyword("on");
+  d.on = r.number("a firing level");
+  r.keyword("off");
+  d.off = r.number("a re-arming level");
+  r.keyword("refractory");
+  d.refractoryFrames = std::size_t(r.integer("a refractory frame count", 0, 100000));
+  r.endOfLine();
+  d.weights.assign(d.classes * d.dims, 0.0);
+  d.bias.assign(d.classes, 0.0);
+  for (std::size_t c = 0; c < d.classes; ++c) {
+    r.needLine("class");
+    r.keyword("class");
+    const std::size_t nc = r.column();
+    if (std::size_t(r.integer("a class number", 0, 100000)) != c) r.fail(nc, "classes must come in order");
+    r.keyword("bias");
+    d.bias[c] = r.number("a bias");
+    r.keyword("weights");
+    for (std::size_t i = 0; i < d.dims; ++i) d.weights[c * d.dims + i] = r.number("a weight");
+    r.endOfLine();
+  }
+  r.needLine("end");
+  r.keyword("end");
+  r.endOfLine();
+}
+
 }  // namespace
 
 ModelSet readModelSet(std::istream& in, const std::string& name) {
@@ -253,10 +311,11 @@ ModelSet readModelSet(std::istream& in, const std::string& name) {
   r.keyword("hammer-gesture-models");
   const std::size_t vc = r.column();
   const long version = r.integer("a version", 0, 1000000);
-  if (version != kModelFileVersion) {
-    r.fail(vc, "model file version " + std::to_string(version) + " is not supported (this library reads " +
-                   std::to_string(kModelFileVersion) + ")");
+  if (version < 1 || version > kModelFileVersion) {
+    r.fail(vc, "model file version " + std::to_string(version) +
+                   " is not supported (this library reads 1 to " + std::to_string(kModelFileVersion) + ")");
   }
+  m.version = int(version);
   r.endOfLine();
   r.needLine("frame_period");
   r.keyword("frame_period");
@@ -321,6 +380,11 @@ ModelSet readModelSet(std::istream& in, const std::string& name) {
   }
   while (r.nextLine()) {
     const std::size_t line = r.line();
+    if (m.version >= 2 && r.peek() == "detector") {
+      readDetector(r, m);
+      if (r.nextLine()) r.fail(1, "nothing may follow the detector");
+      break;
+    }
     r.keyword("gesture");
     GestureTemplate g;
     g.label = int(r.integer("a label", -1000000, 1000000));
@@ -420,6 +484,17 @@ void writeModelSet(std::ostream& out, const ModelSet& m) {
     for (const Gaussian& st : g.states) {
       s << "state ";
       writeGaussian(s, st);
+    }
+    s << "end\n";
+  }
+  if (!m.detector.empty()) {
+    const Detector& d = m.detector;
+    s << "detector classes " << d.classes << " inputs " << d.dims << " on " << d.on << " off " << d.off
+      << " refractory " << d.refractoryFrames << '\n';
+    for (std::size_t c = 0; c < d.classes; ++c) {
+      s << "class " << c << " bias " << d.bias[c] << " weights";
+      for (std::size_t i = 0; i < d.dims; ++i) s << ' ' << d.weights[c * d.dims + i];
+      s << '\n';
     }
     s << "end\n";
   }

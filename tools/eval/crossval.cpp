@@ -282,7 +282,8 @@ void crossValidateSet(std::vector<Loaded>& all, CrossValidation& cv, const RunOp
 void chooseDecision(const std::vector<const learned::Demonstration*>& demonstrations,
                     const std::vector<learned::GestureSpec>& gestures, const learned::TrainOptions& options,
                     const std::vector<int>& scoredLabels, LearnedDecision& additive,
-                    LearnedDecision& probabilistic, double* additiveF1, double* probabilisticF1) {
+                    LearnedDecision& probabilistic, double* additiveF1, double* probabilisticF1,
+                    learned::Detector* detectorOut, double* detectorF1) {
   std::vector<Loaded> loaded;
   for (const learned::Demonstration* d : demonstrations) {
     Loaded l;
@@ -301,6 +302,8 @@ void chooseDecision(const std::vector<const learned::Demonstration*>& demonstrat
   innerChoice(training, gestures, options, additive, probabilistic, a, p, detector, dF1);
   if (additiveF1) *additiveF1 = a;
   if (probabilisticF1) *probabilisticF1 = p;
+  if (detectorOut) *detectorOut = detector;
+  if (detectorF1) *detectorF1 = dF1;
 }
 
 CrossValidationRun crossValidate(const std::vector<std::string>& inputs, const RunOptions& options) {

@@ -42,7 +42,8 @@ struct FileOutcome {
   std::map<std::pair<int, int>, std::size_t> eventContexts;
   RecordingSummary summary;
   bool learned = false;
-  Scores learnedAdditive, learnedProbabilistic;
+  Scores learnedAdditive, learnedProbabilistic, learnedDetector;
+  bool detector = false;
 };
 
 std::string describe(const std::exception& e) { return e.what(); }
@@ -66,6 +67,16 @@ void evaluateLearned(FileOutcome& out, const learned::ModelSet& models, const st
     s.loose.add(truth, events, kLooseTolerance, seconds);
   }
   out.learned = true;
+  if (!models.detector.empty()) {
+    const learned::Detector& d = models.detector;
+    const std::vector<Event> events =
+        detectorEvents(trace, detectorPosteriors(detectorInputs(demo, trace, models), d), models, d.on, d.off,
+                       d.refractoryFrames);
+    out.learnedDetector.tight = out.learnedDetector.loose = Evaluation(scored);
+    out.learnedDetector.tight.add(truth, events, kTightTolerance, seconds);
+    out.learnedDetector.loose.add(truth, events, kLooseTolerance, seconds);
+    out.detector = true;
+  }
 }
 
 void evaluateFile(FileOutcome& out, const GestureSet& msrcSet, const GestureSet& precogSet,
@@ -204,7 +215,8 @@ RunReport evaluate(const std::vector<std::string>& inputs, const RunOptions& opt
   report.modelsPath = options.modelsPath;
   for (DatasetReport* d : {&report.msrc12, &report.precog}) {
     const std::vector<int> g = reportedGestures(d->set);
-    for (Scores* s : {&d->learnedAdditive, &d->learnedProbabilistic}) s->tight = s->loose = Evaluation(g);
+    for (Scores* s : {&d->learnedAdditive, &d->learnedProbabilistic, &d->learnedDetector})
+      s->tight = s->loose = Evaluation(g);
   }
 
   const std::vector<std::string> files = listRecordings(inputs, report.skipped);
@@ -238,6 +250,10 @@ RunReport evaluate(const std::vector<std::string>& inputs, const RunOptions& opt
       d.haveLearned = true;
       d.learnedAdditive.merge(o.learnedAdditive);
       d.learnedProbabilistic.merge(o.learnedProbabilistic);
+    }
+    if (o.detector) {
+      d.haveDetector = true;
+      d.learnedDetector.merge(o.learnedDetector);
     }
     d.recordings.push_back(o.summary);
     const bool chosen = options.timelineRecording.empty()

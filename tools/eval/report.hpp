@@ -66,6 +66,9 @@ struct DatasetReport {
   bool haveLearned = false;
   Scores learnedAdditive;
   Scores learnedProbabilistic;
+  /** With a model file that has a detector (version 2): the detector's events. */
+  bool haveDetector = false;
+  Scores learnedDetector;
 };
 
 /** What one recording looked like, kept for the SVG timeline. */

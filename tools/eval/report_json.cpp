@@ -69,6 +69,10 @@ void jsonDataset(std::ostream& out, const DatasetReport& d, bool precog) {
     out << ",\n    \"learned_probabilistic\": ";
     jsonEvaluation(out, d, d.learnedProbabilistic.tight, kTightTolerance, "    ");
   }
+  if (d.haveDetector) {
+    out << ",\n    \"learned_detector\": ";
+    jsonEvaluation(out, d, d.learnedDetector.tight, kTightTolerance, "    ");
+  }
   out << ",\n    \"event_contexts\": [";
   bool firstContext = true;
   for (const auto& kv : d.eventContexts) {

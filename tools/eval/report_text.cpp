@@ -125,8 +125,9 @@ void writeLearned(std::ostream& out, const DatasetReport& d, const std::string& 
       << " (decision parameters of the file) beside the hand-built pairs, +-10 frames: F1 "
          "(precision/recall)\n";
   out << pad("gesture", 34) << pad("hand-built", 20) << pad("learned additive", 20)
-      << "learned probabilistic\n";
-  const Evaluation* e[] = {&d.tight, &d.learnedAdditive.tight, &d.learnedProbabilistic.tight};
+      << pad("learned probabilistic", 22) << (d.haveDetector ? "learned + detector" : "") << "\n";
+  std::vector<const Evaluation*> e = {&d.tight, &d.learnedAdditive.tight, &d.learnedProbabilistic.tight};
+  if (d.haveDetector) e.push_back(&d.learnedDetector.tight);
   for (int g : d.tight.gestures()) {
     out << pad(gestureName(d.set, g), 34);
     for (const Evaluation* x : e) {

@@ -3,7 +3,7 @@
 // (hammer::learned) load.
 //
 //   hammer-train <folder|file>... -o models.txt [--labels L,...]
-//                [--distractors L,...] [--tune] [--onset]
+//                [--distractors L,...] [--tune] [--onset] [--no-detector]
 //
 // Exit status: 0 when the model file was written, 1 when learning failed
 // (unreadable recording, no demonstration of a gesture), 2 on a usage error.
@@ -30,7 +30,7 @@ using namespace HAMMER;
 
 void usage(std::ostream& out) {
   out << "usage: hammer-train <folder|file>... -o models.txt [--labels L,...] [--distractors L,...]\n"
-         "                    [--tune] [--onset]\n"
+         "                    [--tune] [--onset] [--no-detector]\n"
          "  <folder|file>       labelled recordings, all of one format: MSRC-12 .csv (with the\n"
          "                      .tagstream beside it), PRECOG 2016 .csv, or the project's CSV with a\n"
          "                      'label' column (empty, 0, none, rest or null: no gesture)\n"
@@ -43,6 +43,8 @@ void usage(std::ostream& out) {
          "                      recordings' subjects (needs two or more), instead of the defaults\n"
          "  --onset             MSRC-12: start each template at the onset of the movement instead\n"
          "                      of a fixed 1.5 s before the action point\n"
+         "  --no-detector       do not learn the action-point detector (it is learned, by\n"
+         "                      leave-one-subject-out, when the recordings show two or more people)\n"
          "exit status: 0 when the model file was written, 1 when learning failed, 2 on a usage error\n";
 }
 
@@ -61,7 +63,7 @@ bool parseLabels(const std::string& text, std::vector<std::string>& out) {
 int main(int argc, char** argv) {
   std::vector<std::string> inputs, labelTexts, distractorTexts;
   std::string output;
-  bool tune = false, labelsGiven = false, distractorsGiven = false;
+  bool tune = false, labelsGiven = false, distractorsGiven = false, detector = true;
   learned::TrainOptions options;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -90,6 +92,8 @@ int main(int argc, char** argv) {
       }
     } else if (a == "--tune") {
       tune = true;
+    } else if (a == "--no-detector") {
+      detector = false;
     } else if (a == "--onset") {
       options.detectOnset = true;
     } else if (!a.empty() && a[0] == '-') {
@@ -192,15 +196,30 @@ int main(int argc, char** argv) {
     }
   }
 
+  std::set<std::string> subjects;
+  for (const learned::Demonstration& d : demos) subjects.insert(eval::subjectOf(d.path));
+  const bool learnDetector = detector && subjects.size() >= 2;
+  if (detector && !learnDetector)
+    std::cout << "hammer-train: no detector: it is learned from recordings of two or more people\n";
   try {
-    if (tune) {
+    // One inner leave-one-subject-out gives both the decision parameters
+    // (--tune) and the detector's training traces.
+    learned::Detector learnedDetector;
+    eval::LearnedDecision additive, probabilistic;
+    double fa = 0, fp = 0, fd = 0;
+    if (tune || learnDetector) {
       std::vector<int> scored;
       for (const learned::GestureSpec& s : specs) {
         if (s.reported) scored.push_back(s.label);
       }
-      eval::LearnedDecision additive, probabilistic;
-      double fa = 0, fp = 0;
-      eval::chooseDecision(pointers, specs, options, scored, additive, probabilistic, &fa, &fp);
+      eval::chooseDecision(pointers, specs, options, scored, additive, probabilistic, &fa, &fp,
+                           &learnedDetector, &fd);
+      if (learnDetector) {
+        std::cout << "detector learned by leave-one-subject-out over " << subjects.size()
+                  << " people: firing level " << learnedDetector.on << " (macro-F1 " << fd << ")\n";
+      }
+    }
+    if (tune) {
       options.decision.additiveOn = additive.on;
       options.decision.additiveOff = additive.off;
       options.decision.temperature = probabilistic.temperature;
@@ -211,12 +230,16 @@ int main(int argc, char** argv) {
                 << " (macro-F1 " << fp << ")\n";
     }
     learned::ModelSet models = learned::train(pointers, specs, options);
+    if (learnDetector) models.detector = learnedDetector;
     models.comments.push_back("written by hammer-train " + std::to_string(HAMMER_VERSION_MAJOR) + "." +
                               std::to_string(HAMMER_VERSION_MINOR) + "." +
                               std::to_string(HAMMER_VERSION_PATCH) + " from " + std::to_string(demos.size()) +
                               " recordings");
     models.comments.push_back(tune ? "decision parameters chosen by leave-one-subject-out over them"
                                    : "decision parameters: the defaults (docs/learning.md)");
+    if (learnDetector)
+      models.comments.push_back("detector learned by leave-one-subject-out over " +
+                                std::to_string(subjects.size()) + " people");
     learned::writeModelSet(output, models);
     std::cout << "hammer-train: " << output << ": " << models.gestures.size() << " gesture pairs and '"
               << models.null.name << "' (" << models.null.components.size() << " rest poses, "

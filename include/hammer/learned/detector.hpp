@@ -67,8 +67,7 @@ class DetectorInput {
   std::vector<double> out_;
 };
 
-/** Defaults of fitDetector() (docs/learning.md). */
-constexpr double kDetectorClassWeight = 0.0;
+/** Default shrinkage of fitDetector() (docs/learning.md). */
 constexpr double kDetectorShrinkage = 0.1;
 
 /** Sufficient statistics of labelled detector inputs (per class: count, sum, scatter). */
@@ -88,19 +87,19 @@ class DetectorStats {
   friend struct DetectorFitter;
   std::size_t dims_ = 0;
   std::vector<double> count_;
-  std::vector<std::vector<double>> sum_;      // per class, dims
-  std::vector<std::vector<double>> scatter_;  // per class, dims x dims: sum x x^T (lower triangle)
+  std::vector<std::vector<double>> sum_;  // per class, dims
+  std::vector<double> scatter_;           // dims x dims, all classes: sum x x^T (lower triangle)
 };
 
 /**
- * A fitted detector: one Gaussian per class over the input (regularised
- * discriminant analysis), the posterior by Bayes' rule.
+ * A fitted detector: linear discriminant analysis, one Gaussian per class
+ * over the input with a covariance shared by the classes, so that the log
+ * posterior of class c is w_c · x + b_c up to a common constant.
  */
 struct Detector {
   std::size_t classes = 0, dims = 0;
-  std::vector<double> means;      ///< classes x dims
-  std::vector<double> factors;    ///< per class, the lower Cholesky factor of its covariance (dims x dims)
-  std::vector<double> constants;  ///< per class: log prior - log det(covariance) / 2
+  std::vector<double> weights;  ///< classes x dims: Σ⁻¹ μ_c
+  std::vector<double> bias;     ///< per class: log prior − μ_c · Σ⁻¹ μ_c / 2
   /** Firing and re-arming levels of the posterior, and the refractory period (frames). */
   double on = 0.9, off = 0.6;
   std::size_t refractoryFrames = 15;
@@ -110,16 +109,13 @@ struct Detector {
 };
 
 /**
- * Fits the detector. Each class's covariance is
- * w Σ_c + (1 − w) Σ_pooled (regularised discriminant analysis: w = 0 is
- * linear discriminant analysis), its off-diagonal entries then shrunk by
- * (1 − λ) towards the diagonal; priors are the class counts.
- * @param classWeight w in [0, 1]
+ * Fits the detector: class means, the pooled within-class covariance Σ with
+ * its off-diagonal entries shrunk by (1 − λ) towards the diagonal, priors
+ * from the class counts.
  * @param shrinkage λ in [0, 1]
  * @throws UsageError if a class has fewer than two examples or the shapes disagree
  */
-Detector fitDetector(const DetectorStats& stats, double classWeight = kDetectorClassWeight,
-                     double shrinkage = kDetectorShrinkage);
+Detector fitDetector(const DetectorStats& stats, double shrinkage = kDetectorShrinkage);
 
 /** Frames of the moving average ActionPointTrigger smooths the posterior with. */
 constexpr std::size_t kSmoothingFrames = 5;

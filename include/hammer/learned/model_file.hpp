@@ -9,7 +9,7 @@
  * hammer-train writes it; hammer-eval --models and the library read it.
  * The format is documented in docs/learning.md:
  *
- *     hammer-gesture-models 1
+ *     hammer-gesture-models 2
  *     # free comment lines
  *     frame_period 0.0333333
  *     velocity_frames 2
@@ -21,6 +21,9 @@
  *     gesture 8 "G8 throw" states K instances N action_phase 0.83 duration_frames 54 reported 1
  *     transitions <stay> <next> <skip> <restart>
  *     state mean <D numbers> variance <D numbers>      (K lines)
+ *     end
+ *     detector classes C inputs D on <level> off <level> refractory <frames>     (version 2, optional)
+ *     class <c> bias <b> weights <D numbers>                                      (C lines)
  *     end
  *
  * Thread safety: the types are plain values; the functions share nothing.
@@ -36,8 +39,11 @@
 namespace HAMMER {
 namespace learned {
 
-/** The version of the model file this library writes and reads. */
-constexpr int kModelFileVersion = 1;
+/**
+ * The version of the model file this library writes; it reads this one and
+ * every earlier one (version 1 has no detector section).
+ */
+constexpr int kModelFileVersion = 2;
 
 /** How a feature is normalised for body size. */
 enum class FeatureKind {
