@@ -285,23 +285,25 @@ TEST(Detector, SeparatesClassesAndMergesStatistics) {
 TEST(Detector, InputsFollowTheFeaturesAndThePairs) {
   DetectorInput input(1, {0.0, 0.8});
   ASSERT_EQ(input.size(), DetectorInput::sizeFor(1, 2));
-  ASSERT_EQ(input.size(), 3u + 5u);
+  ASSERT_EQ(input.size(), 4u + 5u);
   const std::vector<double>* out = nullptr;
   for (int f = 0; f <= 15; ++f) out = &input.next({double(f)}, {0.0, 1.0}, {0.0, 0.5});
-  // x, x - x(t-6), x - x(t-15); then the ratio sums over 5 and 20 frames
-  // (16 frames so far), progress, distance to the action phase, log posterior.
+  // x, x - x(t-6), x - x(t-15), x - x(t-30) (16 frames so far: the oldest
+  // stands in); then the ratio sums over 5 and 20 frames, progress, distance
+  // to the action phase, log posterior.
   EXPECT_DOUBLE_EQ((*out)[0], 15.0);
   EXPECT_DOUBLE_EQ((*out)[1], 6.0);
   EXPECT_DOUBLE_EQ((*out)[2], 15.0);
-  EXPECT_DOUBLE_EQ((*out)[3], 5.0);
-  EXPECT_DOUBLE_EQ((*out)[4], 16.0);
-  EXPECT_DOUBLE_EQ((*out)[5], 0.5);
-  EXPECT_NEAR((*out)[6], -0.3, 1e-12);
-  EXPECT_LT((*out)[7], 0.0);
+  EXPECT_DOUBLE_EQ((*out)[3], 15.0);
+  EXPECT_DOUBLE_EQ((*out)[4], 5.0);
+  EXPECT_DOUBLE_EQ((*out)[5], 16.0);
+  EXPECT_DOUBLE_EQ((*out)[6], 0.5);
+  EXPECT_NEAR((*out)[7], -0.3, 1e-12);
+  EXPECT_LT((*out)[8], 0.0);
   // A ratio of thousands (a mis-tracked frame) counts for at most 30.
   DetectorInput clipped(1, {0.0, 0.8});
   out = &clipped.next({0.0}, {0.0, -5000.0}, {0.0, 0.0});
-  EXPECT_DOUBLE_EQ((*out)[3], -30.0);
+  EXPECT_DOUBLE_EQ((*out)[4], -30.0);
   EXPECT_THROW(clipped.next({0.0, 1.0}, {0.0, 0.0}, {0.0, 0.0}), UsageError);
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <string>
 
@@ -13,10 +14,12 @@ namespace learned {
 
 namespace {
 
-// Offsets (frames) of the feature changes, and the windows (frames) of the
-// log-likelihood ratio sums: about 0.2 s and 0.5 s at 30 Hz, the scale of
-// the last part of an approach; fixed a priori.
-constexpr std::size_t kShortOffset = 6, kLongOffset = 15;
+// Offsets (frames) of the feature changes: 0.2, 0.5 and 1 s at 30 Hz, the
+// scale of the approach to an action point (a fourth, 1.5 s, scored lower
+// on the cross-validated figure); and the windows (frames) of the
+// log-likelihood ratio sums, about 0.2 s and 0.7 s.
+constexpr std::size_t kOffsets[] = {6, 15, 30};
+constexpr std::size_t kLongOffset = kOffsets[std::size(kOffsets) - 1];
 constexpr std::size_t kShortWindow = 5, kLongWindow = 20;
 // One mis-tracked frame can make a log-likelihood ratio of thousands; the
 // detector weighs evidence, so a frame counts for at most this much.
@@ -40,7 +43,7 @@ DetectorInput::DetectorInput(std::size_t dims, std::vector<double> actionPhases)
 }
 
 std::size_t DetectorInput::sizeFor(std::size_t dims, std::size_t pairs) {
-  return 3 * dims + 5 * (pairs > 0 ? pairs - 1 : 0);
+  return (1 + std::size(kOffsets)) * dims + 5 * (pairs > 0 ? pairs - 1 : 0);
 }
 
 void DetectorInput::reset() {
@@ -73,12 +76,12 @@ const std::vector<double>& DetectorInput::next(const std::vector<double>& featur
   const std::vector<double>& pairPosterior = posterior_.update(logLikelihoods);
   // Before enough history, the oldest frame stands in for the missing ones.
   const std::size_t n = features_.size();
-  const std::vector<double>& shortAgo = features_[n > kShortOffset ? n - 1 - kShortOffset : 0];
-  const std::vector<double>& longAgo = features_.front();
   std::size_t o = 0;
   for (std::size_t d = 0; d < dims_; ++d) out_[o++] = features[d];
-  for (std::size_t d = 0; d < dims_; ++d) out_[o++] = features[d] - shortAgo[d];
-  for (std::size_t d = 0; d < dims_; ++d) out_[o++] = features[d] - longAgo[d];
+  for (std::size_t offset : kOffsets) {
+    const std::vector<double>& ago = features_[n > offset ? n - 1 - offset : 0];
+    for (std::size_t d = 0; d < dims_; ++d) out_[o++] = features[d] - ago[d];
+  }
   for (std::size_t m = 1; m < pairs; ++m) {
     double shortSum = 0, longSum = 0;
     const std::size_t r = ratios_.size();

@@ -8,7 +8,7 @@
  * from another, nor where in the movement people place the action point.
  * The detector does: for every frame it reads
  *
- *     x_t, x_t - x_{t-6}, x_t - x_{t-15}         body-normalised features now and their change
+ *     x_t, x_t - x_{t-6}, x_t - x_{t-15}, x_t - x_{t-30}   body-normalised features now and their change
  *     per gesture pair m:                           (clipped log-likelihood ratio to the null pair)
  *       sum over the last 5 and 20 frames of log p(x|m) - log p(x|null)
  *       progress_m and -|progress_m - action phase_m|
@@ -61,7 +61,7 @@ class DetectorInput {
  private:
   std::size_t dims_, size_;
   std::vector<double> actionPhases_;
-  std::deque<std::vector<double>> features_;  // the last 16 frames, newest last
+  std::deque<std::vector<double>> features_;  // the last 31 frames, newest last
   std::deque<std::vector<double>> ratios_;    // the last 20 clipped log-likelihood ratios
   PairPosterior posterior_;
   std::vector<double> out_;
