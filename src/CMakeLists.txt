@@ -6,6 +6,7 @@ add_library(hammer
   errors.cpp
   fork_join_pool.cpp
   models.cpp
+  state.cpp
   schedule.cpp
   step_runner.cpp
   version.cpp)

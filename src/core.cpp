@@ -4,6 +4,7 @@
 #include <boost/thread/condition_variable.hpp>
 #include <boost/thread/mutex.hpp>
 #include <boost/thread/thread.hpp>
+#include <chrono>
 #include <utility>
 #include <vector>
 
@@ -66,6 +67,12 @@ struct PendingSet {
 
 constexpr std::size_t kAllPairs = static_cast<std::size_t>(-1);
 
+// While update() does not wake the driver, how long a step may wait for a
+// wait() before the driver runs it, and how long without update() before
+// update() wakes the driver again.
+const boost::posix_time::milliseconds kDeferredGrace(2);
+const std::chrono::milliseconds kDeferredQuiet(250);
+
 thread_local const void* tlsRunningCore = nullptr;
 
 std::size_t resolveThreads(std::size_t threads) {
@@ -123,7 +130,7 @@ class CoreImpl {
   bool onRunnerThread() const { return tlsRunningCore == this; }
   void checkNotRunner(const char* call) const;
   void waitIdle(boost::unique_lock<boost::mutex>& lock);
-  bool runOneQueued(boost::unique_lock<boost::mutex>& lock);
+  bool runOneQueued(boost::unique_lock<boost::mutex>& lock, bool byDriver);
   void finishStep(boost::unique_lock<boost::mutex>& lock, StepInput& step,
                   const std::vector<std::exception_ptr>& errors);
   void driverLoop();
@@ -153,6 +160,17 @@ class CoreImpl {
   bool running_ = false;    // a thread is running a step (its pairs or its observers)
   bool executing_ = false;  // ... and its pairs are running: setters must be deferred
   bool stop_ = false;
+  // Waking the driver for a step that the caller's wait() then runs itself
+  // costs the caller a futex wake and a context switch, and on a busy
+  // machine the driver's wake-up competes with the step. After two such
+  // wasted wake-ups in a row update() stops waking the driver (deferWakes_):
+  // wait() will run the step. Should no wait() come, the driver, which then
+  // sleeps for at most kDeferredGrace at a time, runs the step itself and
+  // update() wakes it again from then on.
+  bool driverWoken_ = false;  // the driver was woken for a queued step
+  bool deferWakes_ = false;
+  int wastedWakes_ = 0;
+  std::chrono::steady_clock::time_point lastUpdate_;
   std::uint64_t nextIndex_ = 0;
   std::uint64_t completed_ = 0;
   std::uint64_t dropped_ = 0;
@@ -265,13 +283,27 @@ void CoreImpl::update(const State::KPtr& current, const State::KPtr& target, boo
     scheduleStale_ = false;
   }
   queue_.push(current, target, nextIndex_++);
-  if (wakeDriver && !running_) work_.notify_one();
+  lastUpdate_ = std::chrono::steady_clock::now();
+  // step() runs the step itself; a running step's thread takes the next one.
+  if (!wakeDriver || running_ || deferWakes_ || driverWoken_) return;
+  driverWoken_ = true;
+  lock.unlock();
+  // Notified after unlocking, so that the driver does not wake into a held mutex.
+  work_.notify_one();
 }
 
 // Pops the oldest queued step and runs it on the calling thread, which
 // becomes the runner. Called with the lock held; returns with it held.
-bool CoreImpl::runOneQueued(boost::unique_lock<boost::mutex>& lock) {
+bool CoreImpl::runOneQueued(boost::unique_lock<boost::mutex>& lock, bool byDriver) {
   if (running_ || queue_.empty()) return false;
+  if (byDriver) {
+    // Woken for nothing, or for a step that nobody waited for: wake it again.
+    wastedWakes_ = 0;
+    deferWakes_ = false;
+  } else if (driverWoken_) {
+    if (++wastedWakes_ >= 2) deferWakes_ = true;
+  }
+  driverWoken_ = false;
   StepInput step;
   queue_.pop(step);
   running_ = true;
@@ -286,11 +318,9 @@ bool CoreImpl::runOneQueued(boost::unique_lock<boost::mutex>& lock) {
   finishStep(lock, step, errors);
   tlsRunningCore = nullptr;
   running_ = false;
-  if (queue_.empty()) {
-    idle_.notify_all();
-  } else {
-    work_.notify_one();
-  }
+  // The thread that ran this step (the driver, or a caller of wait()) loops
+  // to the next queued one itself: nobody else needs waking.
+  if (queue_.empty()) idle_.notify_all();
   return true;
 }
 
@@ -356,9 +386,19 @@ void CoreImpl::finishStep(boost::unique_lock<boost::mutex>& lock, StepInput& ste
 void CoreImpl::driverLoop() {
   boost::unique_lock<boost::mutex> lock(mutex_);
   for (;;) {
-    while (!stop_ && (running_ || queue_.empty())) work_.wait(lock);
+    while (!stop_ && (running_ || queue_.empty())) {
+      if (!deferWakes_) {
+        work_.wait(lock);
+        continue;
+      }
+      // update() may have queued a step without waking us: look again soon.
+      // After a long quiet spell, go back to sleeping until woken.
+      work_.timed_wait(lock, kDeferredGrace);
+      if (queue_.empty() && !running_ && std::chrono::steady_clock::now() - lastUpdate_ > kDeferredQuiet)
+        deferWakes_ = false;
+    }
     if (stop_ && queue_.empty() && !running_) return;
-    runOneQueued(lock);
+    runOneQueued(lock, true);
   }
 }
 
@@ -367,7 +407,7 @@ void CoreImpl::wait() {
   boost::unique_lock<boost::mutex> lock(mutex_);
   // Rather than sleep while the driver wakes up, run queued steps here.
   while (running_ || !queue_.empty()) {
-    if (!runOneQueued(lock)) idle_.wait(lock);
+    if (!runOneQueued(lock, false)) idle_.wait(lock);
   }
   if (firstError_) {
     std::exception_ptr error;

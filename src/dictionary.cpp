@@ -3,21 +3,36 @@
 #include <algorithm>
 #include <atomic>
 #include <boost/core/demangle.hpp>
+#include <mutex>
 
 namespace HAMMER {
 namespace detail {
 
 namespace {
-// Below this many aspects a string lookup compares names directly, which
-// needs no lock; above it, one lookup in the aspect registry is cheaper.
-constexpr std::size_t kLinearLookupLimit = 8;
+// Ids a thread takes from the process-wide counter at a time: one shared
+// atomic operation per this many new layouts instead of one per layout, so
+// that threads building dictionaries do not bounce a cache line.
+constexpr std::uint64_t kLayoutBlock = std::uint64_t(1) << 16;
+
+// getAny() of an inline value boxes it on demand; getAny() is const and may
+// run on several threads at once. Not on the step path of the Core.
+std::mutex& boxMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
 }  // namespace
 
 std::string typeName(const std::type_info& type) { return boost::core::demangle(type.name()); }
 
 std::uint64_t nextLayoutId() {
-  static std::atomic<std::uint64_t> next{1};
-  return next.fetch_add(1, std::memory_order_relaxed);
+  static std::atomic<std::uint64_t> blocks{1};
+  thread_local std::uint64_t next = 0;
+  thread_local std::uint64_t end = 0;
+  if (next == end) {
+    next = blocks.fetch_add(kLayoutBlock, std::memory_order_relaxed);
+    end = next + kLayoutBlock;
+  }
+  return next++;
 }
 
 Dictionary::Dictionary(const Dictionary& other) : kind_(other.kind_) {
@@ -79,22 +94,7 @@ Dictionary& Dictionary::operator=(Dictionary&& other) noexcept {
 
 Dictionary::~Dictionary() = default;
 
-std::uint32_t Dictionary::idOf(const std::string& name) const {
-  if (size() <= kLinearLookupLimit) {
-    const std::vector<Slot>& slots = storage();
-    if (base_ == nullptr) {
-      for (const Slot& slot : slots)
-        if (*slot.name == name) return slot.id;
-    } else {
-      for (std::int32_t pos : visible_) {
-        const Slot& slot = slots[static_cast<std::size_t>(pos)];
-        if (*slot.name == name) return slot.id;
-      }
-    }
-    return kNoAspect;
-  }
-  return findAspectId(name);
-}
+std::uint32_t Dictionary::idOf(const std::string& name) const { return resolveAspect(name, false).first; }
 
 StringVector Dictionary::names() const {
   StringVector result;
@@ -122,22 +122,34 @@ std::vector<AspectKey> Dictionary::keys() const {
 const boost::any& Dictionary::getAny(const std::string& name) const {
   const std::int32_t pos = position(idOf(name));
   if (pos < 0) throwMissing(name);
-  return storage()[static_cast<std::size_t>(pos)].value;
+  return boxed(storage()[static_cast<std::size_t>(pos)]);
 }
 
 const boost::any& Dictionary::getAny(const AspectKey& key) const {
   const std::int32_t pos = position(key.id());
   if (pos < 0) throwMissing(key.name());
-  return storage()[static_cast<std::size_t>(pos)].value;
+  return boxed(storage()[static_cast<std::size_t>(pos)]);
 }
 
-const std::type_info& Dictionary::typeOf(const std::string& name) const { return getAny(name).type(); }
+const boost::any& Dictionary::boxed(const Slot& slot) {
+  if (slot.ops == nullptr) return slot.value;
+  std::lock_guard<std::mutex> lock(boxMutex());
+  if (slot.value.empty()) slot.value = slot.ops->box(slot.buffer);
+  return slot.value;
+}
+
+const std::type_info& Dictionary::typeOf(const std::string& name) const {
+  const std::int32_t pos = position(idOf(name));
+  if (pos < 0) throwMissing(name);
+  return *storage()[static_cast<std::size_t>(pos)].type;
+}
 
 void Dictionary::putAny(const AspectKey& key, const boost::any& value) {
   Slot& slot = slotFor(key);
-  slot.value = value;
+  boost::any copy(value);
+  slot.reset();
+  slot.value = std::move(copy);
   slot.type = &slot.value.type();
-  slot.data = nullptr;
 }
 
 bool Dictionary::erase(const std::string& name) {
@@ -157,18 +169,36 @@ bool Dictionary::erase(const AspectKey& key) {
 
 void Dictionary::clear() {
   materialize();
-  slots_.clear();
-  index_.clear();
+  forgetSlots();
   layout_ = nextLayoutId();
 }
 
-Dictionary::Slot& Dictionary::slotFor(const AspectKey& key) {
+// Only the entries of held ids are ever set: clearing those empties the
+// index without giving up (or refilling) its capacity.
+void Dictionary::forgetSlots() noexcept {
+  for (const Slot& slot : slots_) index_[slot.id] = -1;
+  slots_.clear();
+}
+
+void Dictionary::recycle() noexcept {
+  if (base_ != nullptr) {
+    for (std::uint32_t id : viewIds_) index_[id] = -1;
+    base_ = nullptr;
+  }
+  visible_.clear();
+  viewIds_.clear();
+  pin_.reset();
+  forgetSlots();
+  layout_ = nextLayoutId();
+  boundLayout_ = 0;
+}
+
+Dictionary::Slot& Dictionary::slotFor(std::uint32_t id, const std::string* name) {
   materialize();
-  const std::uint32_t id = key.id();
   if (id < index_.size() && index_[id] >= 0) return slots_[static_cast<std::size_t>(index_[id])];
   if (id >= index_.size()) index_.resize(id + 1, -1);
   index_[id] = static_cast<std::int32_t>(slots_.size());
-  slots_.emplace_back(id, &key.name());
+  slots_.emplace_back(id, name);
   layout_ = nextLayoutId();
   return slots_.back();
 }
@@ -229,7 +259,7 @@ std::uint32_t Dictionary::bindView(const Dictionary& source, const std::vector<s
   std::uint32_t maxId = 0;
   for (std::uint32_t id : ids) maxId = std::max(maxId, id);
   if (index_.size() <= maxId) index_.resize(maxId + 1, -1);
-  slots_.clear();
+  if (base_ == nullptr) forgetSlots();
   visible_.clear();
   pin_.reset();
   base_ = base;
@@ -250,7 +280,7 @@ std::uint32_t Dictionary::bindView(const Dictionary& source, const std::vector<s
 void Dictionary::throwMissing(const std::string& name) const { throw MissingAspectError(name, kind_); }
 
 void Dictionary::throwType(const Slot& slot, const std::type_info& requested) const {
-  throw AspectTypeError(*slot.name, typeName(slot.value.type()), typeName(requested));
+  throw AspectTypeError(*slot.name, typeName(*slot.type), typeName(requested));
 }
 
 }  // namespace detail

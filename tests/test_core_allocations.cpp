@@ -116,8 +116,8 @@ class KeepingInverse : public RecyclingInverse {
 };
 
 double keyedConfidence(const std::string&, const State& actual, const State& predicted) {
-  static const AspectKey keys[] = {AspectKey(kAspects[0]), AspectKey(kAspects[1]),
-                                   AspectKey(kAspects[2]), AspectKey(kAspects[3])};
+  static const AspectKey keys[] = {AspectKey(kAspects[0]), AspectKey(kAspects[1]), AspectKey(kAspects[2]),
+                                   AspectKey(kAspects[3])};
   double sum = 0.0;
   for (const AspectKey& key : keys) {
     const double* a = actual.find<double>(key);
@@ -178,8 +178,8 @@ class CoreAllocations : public ::testing::TestWithParam<Config> {
 
   /** Heap allocations made by @p steps calls of step() after @p warmup ones. */
   static std::uint64_t allocationsOfSteps(Core& core, const std::vector<State::KPtr>& states,
-                                          const std::vector<State::KPtr>& targets,
-                                          std::size_t warmup, std::size_t steps) {
+                                          const std::vector<State::KPtr>& targets, std::size_t warmup,
+                                          std::size_t steps) {
     std::size_t t = 0;
     for (; t < warmup; ++t)
       core.step(states[t % states.size()], targets.empty() ? State::KPtr() : targets[t % targets.size()]);
@@ -274,31 +274,68 @@ TEST_P(CoreAllocations, KeptInputCostsOneViewPerStep) {
   EXPECT_EQ(allocationsOfSteps(*core, states, {}, 0, steps), counted);
 }
 
-// The string API on a fresh Signals and State every step allocates, but only
-// in the models: the count per step is fixed.
-TEST_P(CoreAllocations, AllocationsPerStepAreDeterministic) {
+// The paper's string API, a new Signals and State every step (as the README
+// writes a model): make() reuses the storage of those the Core released, so
+// one thread allocates nothing at all; with the pool, a State released on
+// another thread than the one that makes the next may cost an allocation,
+// never more than the two objects a pair makes per step.
+TEST_P(CoreAllocations, PaperStyleModelsReuseReleasedStorage) {
   Core::Ptr core = makeCore();
-  for (std::size_t p = 0; p < 8; ++p) {
+  const std::size_t pairs = 8;
+  for (std::size_t p = 0; p < pairs; ++p) {
     const std::string name = "fresh" + std::to_string(p);
     const StringVector aspects = subscriptionsOf(p);
-    core->registerPair(
-        SimpleInverseModel::make(name, aspects,
-                                 [aspects](const State::KPtr& current, const State::KPtr&) {
-                                   Signals::Ptr s = Signals::make();
-                                   for (const std::string& a : aspects) s->put(a, current->get<double>(a));
-                                   return Signals::KPtr(s);
-                                 }),
-        SimpleForwardModel::make(name, [aspects](const Signals::KPtr& signals) {
-          State::Ptr p = State::make();
-          for (const std::string& a : aspects) p->put(a, signals->get<double>(a));
-          return State::KPtr(p);
-        }));
+    core->registerPair(SimpleInverseModel::make(name, aspects,
+                                                [aspects](const State::KPtr& current, const State::KPtr&) {
+                                                  Signals::Ptr s = Signals::make();
+                                                  for (const std::string& a : aspects)
+                                                    s->put(a, current->get<double>(a));
+                                                  return Signals::KPtr(s);
+                                                }),
+                       SimpleForwardModel::make(name, [aspects](const Signals::KPtr& signals) {
+                         State::Ptr p = State::make();
+                         for (const std::string& a : aspects) p->put(a, signals->get<double>(a));
+                         return State::KPtr(p);
+                       }));
   }
   const std::vector<State::KPtr> states = makeStates(16, 0.0);
-  const std::uint64_t first = allocationsOfSteps(*core, states, {}, 3, 100);
-  const std::uint64_t second = allocationsOfSteps(*core, states, {}, 0, 100);
-  EXPECT_GT(first, 0u);
-  EXPECT_EQ(first, second);
+  const std::size_t steps = 100;
+  const std::uint64_t counted = allocationsOfSteps(*core, states, {}, 3, steps);
+  if (GetParam().threads == 1) {
+    EXPECT_EQ(counted, 0u);
+  } else {
+    EXPECT_LE(counted, 2 * pairs * steps);
+  }
+}
+
+// A prediction a model keeps is never recycled under it: make() reuses only
+// what nobody holds.
+TEST_P(CoreAllocations, KeptPredictionNeverChanges) {
+  Core::Ptr core = makeCore();
+  const StringVector aspects = subscriptionsOf(0);
+  std::vector<State::KPtr> kept;
+  core->registerPair(SimpleInverseModel::make("keeps", aspects,
+                                              [aspects](const State::KPtr& current, const State::KPtr&) {
+                                                Signals::Ptr s = Signals::make();
+                                                for (const std::string& a : aspects)
+                                                  s->put(a, current->get<double>(a));
+                                                return Signals::KPtr(s);
+                                              }),
+                     SimpleForwardModel::make("keeps", [aspects, &kept](const Signals::KPtr& signals) {
+                       State::Ptr p = State::make();
+                       for (const std::string& a : aspects) p->put(a, signals->get<double>(a) + 1.0);
+                       kept.push_back(p);
+                       return State::KPtr(p);
+                     }));
+  core->setConfidenceFunction([](const std::string&, const State&, const State&) { return 0.0; });
+  const std::vector<State::KPtr> states = makeStates(16, 0.0);
+  for (std::size_t t = 0; t < 40; ++t) core->step(states[t % states.size()]);
+  ASSERT_EQ(kept.size(), 40u);
+  for (std::size_t t = 0; t < kept.size(); ++t) {
+    ASSERT_EQ(kept[t]->size(), aspects.size());
+    for (const std::string& a : aspects)
+      EXPECT_EQ(kept[t]->get<double>(a), states[t % states.size()]->get<double>(a) + 1.0) << t << ' ' << a;
+  }
 }
 
 }  // namespace

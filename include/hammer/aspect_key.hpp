@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 
 namespace HAMMER {
 
@@ -58,6 +59,16 @@ const std::string& aspectName(std::uint32_t id);
 std::uint32_t aspectCount();
 
 constexpr std::uint32_t kNoAspect = 0xffffffffu;
+
+/**
+ * The id and interned name of @p name, or {kNoAspect, nullptr} if the name
+ * was never interned and @p intern is false (internal). A small per-thread
+ * cache keyed by the string's address answers repeated lookups of the same
+ * string object (a model's subscription list, a name kept in a member)
+ * with one comparison of the name, without hashing it or taking the
+ * registry's lock.
+ */
+std::pair<std::uint32_t, const std::string*> resolveAspect(const std::string& name, bool intern);
 
 }  // namespace detail
 }  // namespace HAMMER

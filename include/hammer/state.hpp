@@ -40,8 +40,13 @@ class State : public detail::Dictionary {
   State& operator=(State&& other) noexcept = default;
   ~State() = default;
 
-  /** A new, empty State. */
-  static Ptr make() { return boost::make_shared<State>(); }
+  /**
+   * A new, empty State. It may reuse the storage of a State made earlier
+   * on this thread that nobody holds any more (its values gone, its
+   * capacity kept), so that a model making a State every step allocates
+   * nothing in the steady state.
+   */
+  static Ptr make();
 };
 
 /**
@@ -60,8 +65,8 @@ class Signals : public detail::Dictionary {
   Signals& operator=(Signals&& other) noexcept = default;
   ~Signals() = default;
 
-  /** A new, empty Signals. */
-  static Ptr make() { return boost::make_shared<Signals>(); }
+  /** A new, empty Signals; may reuse storage as State::make() does. */
+  static Ptr make();
 };
 
 }  // namespace HAMMER

@@ -6,7 +6,9 @@
 
 #include <boost/any.hpp>
 #include <boost/shared_ptr.hpp>
+#include <cstddef>
 #include <cstdint>
+#include <new>
 #include <string>
 #include <type_traits>
 #include <typeinfo>
@@ -23,11 +25,47 @@ typedef std::vector<std::string> StringVector;
 
 namespace detail {
 
+struct DictionaryRecycling;
+
 /** Demangled name of a type, e.g. "std::vector<double>". */
 std::string typeName(const std::type_info& type);
 
-/** A process-wide unique, non-zero id for a new dictionary layout (internal). */
+/**
+ * A process-wide unique, non-zero id for a new dictionary layout (internal).
+ * Each thread draws from its own block of ids, so that threads building
+ * dictionaries at the same time never share a counter.
+ */
 std::uint64_t nextLayoutId();
+
+/**
+ * How a value of type V is copied, moved and destroyed when it is stored
+ * inside a slot rather than in a boost::any (internal).
+ */
+struct InlineOps {
+  void (*copy)(void* to, const void* from);
+  void (*move)(void* to, void* from) noexcept;
+  void (*destroy)(void* value) noexcept;
+  boost::any (*box)(const void* value);
+};
+
+/** Bytes of a slot's inline storage: enough for a double, a pair of them, a small struct. */
+constexpr std::size_t kInlineSize = 16;
+
+/** True if a V lives inside a slot (small, and moved without throwing). */
+template <class V>
+constexpr bool storedInline() {
+  return sizeof(V) <= kInlineSize && alignof(V) <= alignof(double) &&
+         std::is_nothrow_move_constructible<V>::value && std::is_nothrow_destructible<V>::value;
+}
+
+template <class V>
+struct InlineOpsOf {
+  static void copy(void* to, const void* from) { ::new (to) V(*static_cast<const V*>(from)); }
+  static void move(void* to, void* from) noexcept { ::new (to) V(std::move(*static_cast<V*>(from))); }
+  static void destroy(void* value) noexcept { static_cast<V*>(value)->~V(); }
+  static boost::any box(const void* value) { return boost::any(*static_cast<const V*>(value)); }
+  static constexpr InlineOps ops{&copy, &move, &destroy, &box};
+};
 
 /**
  * A string-keyed dictionary of values of any copyable type.
@@ -43,6 +81,11 @@ std::uint64_t nextLayoutId();
  * is a pointer comparison and a load in the common case; boost::any does
  * the full check when the cache cannot answer (values copied from another
  * dictionary, types from another shared library).
+ *
+ * Small values (a double, a struct of two) are stored inside the slot
+ * itself, so that putting one allocates nothing; larger ones live in a
+ * boost::any. Either way a value behaves as boost::any holds it: any
+ * copyable type, copied in and out, type-checked on every get.
  */
 class Dictionary {
  public:
@@ -96,23 +139,22 @@ class Dictionary {
    * so a recycled dictionary costs no allocation per step.
    */
   template <class T>
-  void put(const std::string& name, const T& value) {
-    put(AspectKey(name), value);
-  }
-  template <class T>
   void put(const AspectKey& key, const T& value) {
     typedef typename std::decay<T>::type V;
     // Refilling an owning dictionary (a recycled prediction) finds the slot
     // inline; slotFor() is called only to add a slot or to materialize a view.
     const std::int32_t pos = base_ == nullptr ? position(key.id()) : -1;
     Slot& slot = pos >= 0 ? slots_[static_cast<std::size_t>(pos)] : slotFor(key);
-    if (slot.type == &typeid(V) && slot.data != nullptr) {
-      *static_cast<V*>(slot.data) = value;
-      return;
-    }
-    slot.value = V(value);
-    slot.type = &typeid(V);
-    slot.data = boost::any_cast<V>(&slot.value);
+    storeIn<V>(slot, value);
+  }
+  /** Stores @p value under @p name; resolves the name once per string object (see resolveAspect). */
+  template <class T>
+  void put(const std::string& name, const T& value) {
+    typedef typename std::decay<T>::type V;
+    const std::pair<std::uint32_t, const std::string*> aspect = resolveAspect(name, true);
+    const std::int32_t pos = base_ == nullptr ? position(aspect.first) : -1;
+    Slot& slot = pos >= 0 ? slots_[static_cast<std::size_t>(pos)] : slotFor(aspect.first, aspect.second);
+    storeIn<V>(slot, value);
   }
   /** Stores an already type-erased value. */
   void putAny(const AspectKey& key, const boost::any& value);
@@ -149,44 +191,110 @@ class Dictionary {
   ~Dictionary();
 
  private:
+  friend struct DictionaryRecycling;
+
+  /** Empties the dictionary for reuse, keeping the capacity of its storage, and makes it owning. */
+  void recycle() noexcept;
+
   struct Slot {
     Slot(std::uint32_t i, const std::string* n) : id(i), name(n) {}
-    Slot(const Slot& other)
-        : id(other.id), name(other.name), value(other.value), type(other.type), data(nullptr) {}
-    Slot(Slot&& other) noexcept
-        : id(other.id), name(other.name), value(std::move(other.value)), type(other.type), data(other.data) {}
+    Slot(const Slot& other) : id(other.id), name(other.name) { copyValue(other); }
+    Slot(Slot&& other) noexcept : id(other.id), name(other.name) { moveValue(other); }
     Slot& operator=(const Slot& other) {
       if (this != &other) {
-        id = other.id;
-        name = other.name;
-        value = other.value;
-        type = other.type;
-        data = nullptr;
+        Slot copy(other);
+        *this = std::move(copy);
       }
       return *this;
     }
     Slot& operator=(Slot&& other) noexcept {
-      id = other.id;
-      name = other.name;
-      value = std::move(other.value);
-      type = other.type;
-      data = other.data;
+      if (this != &other) {
+        reset();
+        id = other.id;
+        name = other.name;
+        moveValue(other);
+      }
       return *this;
     }
-    ~Slot() = default;
+    ~Slot() { reset(); }
+
+    /** Destroys the value; the slot then holds nothing. */
+    void reset() noexcept {
+      if (ops != nullptr) ops->destroy(buffer);
+      ops = nullptr;
+      value = boost::any();
+      type = nullptr;
+      data = nullptr;
+    }
+    void copyValue(const Slot& other) {
+      type = other.type;
+      if (other.ops != nullptr) {
+        other.ops->copy(buffer, other.buffer);
+        ops = other.ops;
+        data = buffer;
+      } else {
+        value = other.value;  // the address of a boost::any copy is found again on first get
+      }
+    }
+    void moveValue(Slot& other) noexcept {
+      type = other.type;
+      if (other.ops != nullptr) {
+        other.ops->move(buffer, other.buffer);
+        ops = other.ops;
+        data = buffer;
+      } else {
+        value = std::move(other.value);
+        data = other.data;  // the moved boost::any keeps its heap block
+        other.data = nullptr;
+      }
+    }
 
     std::uint32_t id;
     const std::string* name;
-    boost::any value;
-    const std::type_info* type = nullptr;  // type of value
+    // The value when it is not stored inline; for an inline value, a boxed
+    // copy made on demand by getAny() (under a lock: getAny is const).
+    mutable boost::any value;
+    const std::type_info* type = nullptr;  // type of the value, nullptr if none
     void* data = nullptr;                  // address of the held value, or nullptr if unknown
+    const InlineOps* ops = nullptr;        // non-null if the value lives in buffer
+    alignas(double) unsigned char buffer[kInlineSize];
   };
+
+  template <class V>
+  static void storeIn(Slot& slot, const V& value) {
+    if (slot.type == &typeid(V) && slot.data != nullptr) {
+      *static_cast<V*>(slot.data) = value;
+      // A boxed copy made by getAny() would now be stale.
+      if (slot.ops != nullptr && !slot.value.empty()) slot.value = boost::any();
+      return;
+    }
+    storeNew<V>(slot, value, std::integral_constant<bool, storedInline<V>()>());
+  }
+  template <class V>
+  static void storeNew(Slot& slot, const V& value, std::true_type /*inline*/) {
+    slot.reset();
+    ::new (static_cast<void*>(slot.buffer)) V(value);
+    slot.ops = &InlineOpsOf<V>::ops;
+    slot.type = &typeid(V);
+    slot.data = slot.buffer;
+  }
+  template <class V>
+  static void storeNew(Slot& slot, const V& value, std::false_type /*boxed*/) {
+    boost::any boxed{V(value)};
+    slot.reset();
+    slot.value = std::move(boxed);
+    slot.type = &typeid(V);
+    slot.data = boost::any_cast<V>(&slot.value);
+  }
 
   const std::vector<Slot>& storage() const { return base_ != nullptr ? base_->slots_ : slots_; }
   std::uint32_t idOf(const std::string& name) const;
-  Slot& slotFor(const AspectKey& key);
+  Slot& slotFor(const AspectKey& key) { return slotFor(key.id(), &key.name()); }
+  Slot& slotFor(std::uint32_t id, const std::string* name);
+  void forgetSlots() noexcept;
   void materialize();
   void rebuildIndex();
+  static const boost::any& boxed(const Slot& slot);
   [[noreturn]] void throwMissing(const std::string& name) const;
   [[noreturn]] void throwType(const Slot& slot, const std::type_info& requested) const;
 
@@ -195,16 +303,24 @@ class Dictionary {
     if (pos < 0) throwMissing(name);
     const Slot& slot = storage()[static_cast<std::size_t>(pos)];
     if (slot.type == &typeid(T) && slot.data != nullptr) return *static_cast<const T*>(slot.data);
-    const T* value = boost::any_cast<T>(&slot.value);
+    const T* value = slowFind<T>(slot);
     if (value == nullptr) throwType(slot, typeid(T));
     return *value;
+  }
+  // The type_info of another shared library may sit at another address:
+  // compare by value before giving up.
+  template <class T>
+  static const T* slowFind(const Slot& slot) noexcept {
+    if (slot.ops != nullptr)
+      return slot.type != nullptr && *slot.type == typeid(T) ? static_cast<const T*>(slot.data) : nullptr;
+    return boost::any_cast<T>(&slot.value);
   }
   template <class T>
   const T* findAt(std::int32_t pos) const noexcept {
     if (pos < 0) return nullptr;
     const Slot& slot = storage()[static_cast<std::size_t>(pos)];
     if (slot.type == &typeid(T) && slot.data != nullptr) return static_cast<const T*>(slot.data);
-    return boost::any_cast<T>(&slot.value);
+    return slowFind<T>(slot);
   }
 
   const char* kind_;
@@ -214,9 +330,9 @@ class Dictionary {
   std::vector<std::int32_t> visible_;   // for a view: positions in base_->slots_, in order
   std::vector<std::uint32_t> viewIds_;  // for a view: the ids it was bound to
   boost::shared_ptr<const void> pin_;   // for a retained view: keeps the source alive
-  // Which aspect sits at which position. Renewed from a process-wide counter
-  // whenever that can change (and for every new or assigned dictionary), so
-  // an unchanged id means the same dictionary with the same positions.
+  // Which aspect sits at which position. Renewed whenever that can change
+  // (and for every new or assigned dictionary), so an unchanged id means the
+  // same dictionary with the same positions.
   std::uint64_t layout_ = nextLayoutId();
   std::uint64_t boundLayout_ = 0;  // for a view: layout_ of the owning source when bound
 };
