@@ -9,6 +9,7 @@ add_library(hammer
   state.cpp
   schedule.cpp
   step_runner.cpp
+  typed_pair.cpp
   version.cpp)
 add_library(hammer::hammer ALIAS hammer)
 set_target_properties(hammer PROPERTIES

@@ -103,6 +103,7 @@ class CoreImpl {
 
   void registerPair(const InverseModel::Ptr& inverse, const ForwardModel::Ptr& forward,
                     const PairOptions& options);
+  void registerPair(const TypedPair::Ptr& pair, const PairOptions& options);
   void setConfidenceFunction(const ConfidenceFunction& function);
   void setConfidenceFunction(const std::string& pair, const ConfidenceFunction& function);
   void addStepObserver(const Core::StepObserver& observer);
@@ -129,6 +130,7 @@ class CoreImpl {
  private:
   bool onRunnerThread() const { return tlsRunningCore == this; }
   void checkNotRunner(const char* call) const;
+  void registered();
   void waitIdle(boost::unique_lock<boost::mutex>& lock);
   bool runOneQueued(boost::unique_lock<boost::mutex>& lock, bool byDriver);
   void finishStep(boost::unique_lock<boost::mutex>& lock, StepInput& step,
@@ -217,6 +219,19 @@ void CoreImpl::registerPair(const InverseModel::Ptr& inverse, const ForwardModel
   boost::unique_lock<boost::mutex> lock(mutex_);
   waitIdle(lock);
   registry_.add(inverse, forward, options);
+  registered();
+}
+
+void CoreImpl::registerPair(const TypedPair::Ptr& pair, const PairOptions& options) {
+  checkNotRunner("registerPair()");
+  boost::unique_lock<boost::mutex> lock(mutex_);
+  waitIdle(lock);
+  registry_.add(pair, options);
+  registered();
+}
+
+// With mutex_ held, after the registry took a new pair.
+void CoreImpl::registered() {
   runner_.addConfidence(options_.initialConfidence);
   published_.push_back(options_.initialConfidence);
   // Building the schedule costs O(pairs): do it once, before the next step,
@@ -521,6 +536,12 @@ void Core::registerPair(const InverseModel::Ptr& inverse, const ForwardModel::Pt
 void Core::registerPair(const InverseModel::Ptr& inverse, const ForwardModel::Ptr& forward,
                         const PairOptions& options) {
   impl_->registerPair(inverse, forward, options);
+}
+
+void Core::registerPair(const TypedPair::Ptr& pair) { impl_->registerPair(pair, PairOptions()); }
+
+void Core::registerPair(const TypedPair::Ptr& pair, const PairOptions& options) {
+  impl_->registerPair(pair, options);
 }
 
 void Core::setConfidenceFunction(const ConfidenceFunction& function) {

@@ -15,18 +15,31 @@ namespace detail {
 std::size_t Registry::add(const InverseModel::Ptr& inverse, const ForwardModel::Ptr& forward,
                           const PairOptions& options) {
   if (!inverse) throw RegistrationError("", "the inverse model is null");
-  const std::string& name = inverse->name();
-  if (!forward) throw RegistrationError(name, "the forward model is null");
-  if (byName_.count(name) != 0) throw RegistrationError(name, "a pair of that name is registered");
-
+  if (!forward) throw RegistrationError(inverse->name(), "the forward model is null");
   PairSpec spec;
-  spec.name = name;
+  spec.name = inverse->name();
   spec.inverse = inverse;
   spec.forward = forward;
   if (options.confidence) spec.confidence = boost::make_shared<const ConfidenceFunction>(options.confidence);
-  for (const std::string& aspect : inverse->subscriptions())
-    spec.subscriptions.push_back(AspectKey(aspect).id());
-  for (const std::string& dependency : inverse->dependencies()) {
+  return add(std::move(spec), inverse->subscriptions(), inverse->dependencies(), options);
+}
+
+std::size_t Registry::add(const TypedPair::Ptr& pair, const PairOptions& options) {
+  if (!pair) throw RegistrationError("", "the typed pair is null");
+  if (options.confidence)
+    throw RegistrationError(pair->name(), "a typed pair has its own confidence(), not a confidence function");
+  PairSpec spec;
+  spec.name = pair->name();
+  spec.typed = pair;
+  return add(std::move(spec), pair->subscriptions(), pair->dependencies(), options);
+}
+
+std::size_t Registry::add(PairSpec spec, const StringVector& subscriptions, const StringVector& dependencies,
+                          const PairOptions& options) {
+  const std::string name = spec.name;
+  if (byName_.count(name) != 0) throw RegistrationError(name, "a pair of that name is registered");
+  for (const std::string& aspect : subscriptions) spec.subscriptions.push_back(AspectKey(aspect).id());
+  for (const std::string& dependency : dependencies) {
     auto it = byName_.find(dependency);
     if (it == byName_.end())
       throw RegistrationError(
@@ -45,8 +58,9 @@ std::size_t Registry::add(const InverseModel::Ptr& inverse, const ForwardModel::
   pairs_.push_back(std::move(spec));
   // What refreshUnconfigured() would find, without its O(pairs) scan: the
   // first pair in registration order that has no confidence function.
-  if (!confidence_ && !pairs_.back().confidence && unconfigured_.empty()) unconfigured_ = name;
-  return pairs_.back().index;
+  const PairSpec& added = pairs_.back();
+  if (!confidence_ && !added.confidence && !added.typed && unconfigured_.empty()) unconfigured_ = name;
+  return added.index;
 }
 
 void Registry::setConfidenceFunction(const ConfidenceFunction& function) {
@@ -55,6 +69,9 @@ void Registry::setConfidenceFunction(const ConfidenceFunction& function) {
 }
 
 void Registry::setConfidenceFunction(std::size_t pair, const ConfidenceFunction& function) {
+  if (pairs_[pair].typed)
+    throw UsageError("setConfidenceFunction(): pair '" + pairs_[pair].name +
+                     "' is a TypedPair, whose confidence() is its confidence function");
   pairs_[pair].confidence = boost::make_shared<const ConfidenceFunction>(function);
   refreshUnconfigured();
 }
@@ -69,7 +86,7 @@ void Registry::refreshUnconfigured() {
   unconfigured_.clear();
   if (confidence_) return;
   for (const PairSpec& pair : pairs_) {
-    if (!pair.confidence) {
+    if (!pair.confidence && !pair.typed) {
       unconfigured_ = pair.name;
       return;
     }
@@ -116,7 +133,7 @@ Schedule::Schedule(const Registry& registry) : id_(nextScheduleId()) {
         positions_[i] = pairs_.size();
         pairs_.push_back(registry.pair(i));
         PairSpec& placed = pairs_.back();
-        if (!placed.confidence) placed.confidence = registry.coreWideConfidence();
+        if (!placed.confidence && !placed.typed) placed.confidence = registry.coreWideConfidence();
       }
       levels_[l].units.push_back(Unit{begin, pairs_.size()});
       levels_[l].pairs += members.size();

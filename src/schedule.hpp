@@ -19,6 +19,7 @@
 #include <hammer/core.hpp>
 #include <hammer/forward_model.hpp>
 #include <hammer/inverse_model.hpp>
+#include <hammer/typed_pair.hpp>
 
 namespace HAMMER {
 namespace detail {
@@ -28,8 +29,9 @@ typedef boost::shared_ptr<const ConfidenceFunction> SharedConfidenceFunction;
 /** What registration fixed about one pair: names resolved, nothing that changes per step. */
 struct PairSpec {
   std::string name;
-  InverseModel::Ptr inverse;
-  ForwardModel::Ptr forward;
+  InverseModel::Ptr inverse;  // null for a typed pair
+  ForwardModel::Ptr forward;  // null for a typed pair
+  TypedPair::Ptr typed;       // a pair on typed handles, or null
   /**
    * In a Registry: the pair's own function (null: the Core-wide one). In a
    * Schedule: the function the pair uses, never null. Shared rather than
@@ -59,6 +61,9 @@ class Registry {
    */
   std::size_t add(const InverseModel::Ptr& inverse, const ForwardModel::Ptr& forward,
                   const PairOptions& options);
+  /** @throws RegistrationError on a null pair, a duplicate name, an unknown dependency, a confidence option
+   */
+  std::size_t add(const TypedPair::Ptr& pair, const PairOptions& options);
   /** The Core-wide confidence function. */
   void setConfidenceFunction(const ConfidenceFunction& function);
   /** The confidence function of one pair. */
@@ -75,6 +80,8 @@ class Registry {
   const std::string& unconfiguredPair() const { return unconfigured_; }
 
  private:
+  std::size_t add(PairSpec spec, const StringVector& subscriptions, const StringVector& dependencies,
+                  const PairOptions& options);
   void refreshUnconfigured();
 
   std::vector<PairSpec> pairs_;

@@ -48,6 +48,10 @@ const std::vector<std::exception_ptr>& StepRunner::run(const Schedule& schedule,
 void StepRunner::runPair(const PairSpec& pair, PairRun& run, const StepInput& step) {
   ModelError::Stage stage = ModelError::Stage::Input;
   try {
+    if (run.typed) {
+      runTyped(pair, *run.typed, step, stage);
+      return;
+    }
     bind(pair, run, step);
     if (run.prediction) {
       stage = ModelError::Stage::Confidence;
@@ -55,18 +59,20 @@ void StepRunner::runPair(const PairSpec& pair, PairRun& run, const StepInput& st
     }
     predict(pair, run, step, stage);
   } catch (const ModelError&) {
-    run.prediction.reset();
     run.error = std::current_exception();
   } catch (const std::exception& error) {
-    run.prediction.reset();
     run.error = std::make_exception_ptr(
         ModelError(pair.name, step.index, stage, error.what(), std::current_exception()));
   } catch (...) {
-    run.prediction.reset();
     run.error = std::make_exception_ptr(
         ModelError(pair.name, step.index, stage, "unknown exception", std::current_exception()));
   }
-  if (run.error) failures_.fetch_add(1, std::memory_order_relaxed);
+  if (run.error) {
+    run.prediction.reset();
+    if (run.typed) run.typed->pending = false;
+    failures_.fetch_add(1, std::memory_order_relaxed);
+  }
+  if (run.typed) return;
   // Views a model kept now share ownership of the State they show.
   if (run.current.held()) run.current.edit().pin(step.current);
   if (step.target && run.target.held()) run.target.edit().pin(step.target);
@@ -88,6 +94,10 @@ inline void StepRunner::evaluate(const PairSpec& pair, PairRun& run, const StepI
   run.predicted.edit().bindView(*run.prediction, pair.subscriptions);
   const double delta = (*pair.confidence)(pair.name, *run.current.get(), *run.predicted.get());
   run.prediction.reset();
+  addDelta(pair, delta, step);
+}
+
+inline void StepRunner::addDelta(const PairSpec& pair, double delta, const StepInput& step) {
   // A finite delta can still overflow a finite sum to an infinity (and the
   // next delta turn it into NaN): refuse it like a non-finite delta.
   double& confidence = confidences_[pair.index];
@@ -119,6 +129,67 @@ inline void StepRunner::predict(const PairSpec& pair, PairRun& run, const StepIn
   for (std::uint32_t id : pair.subscriptions)
     if (prediction->position(id) < 0) throw PredictionError(pair.name, step.index, aspectName(id));
   run.prediction = std::move(prediction);
+}
+
+// A TypedPair's step, the same three stages on arrays of addresses: bind
+// (a lookup and a type check per aspect), confidence, inverse, forward.
+namespace {
+inline void bindTyped(const std::vector<TypedSlot>& slots, const Dictionary& source, const void** out) {
+  for (std::size_t k = 0; k < slots.size(); ++k) {
+    const TypedSlot& slot = slots[k];
+    const void* value = source.valueIf(slot.key.id(), *slot.type);
+    // Missing, of another type, or not cached: the full check names the problem.
+    out[k] = value != nullptr ? value : slot.get(source, slot.key);
+  }
+}
+}  // namespace
+
+void StepRunner::runTyped(const PairSpec& pair, TypedRun& run, const StepInput& step,
+                          ModelError::Stage& stage) {
+  TypedPair& model = *pair.typed;
+  const std::size_t size = model.aspects_.size();
+  bindTyped(model.aspects_, *step.current, run.current.data());
+  const StateView current(run.current.data(), size);
+  if (run.pending) {
+    stage = ModelError::Stage::Confidence;
+    run.pending = false;
+    addDelta(pair, model.confidence(current, StateView(run.predicted.data(), size)), step);
+  }
+  stage = ModelError::Stage::Input;
+  const StateView* target = nullptr;
+  StateView targetView(run.target.data(), size);
+  if (step.target) {
+    bindTyped(model.aspects_, *step.target, run.target.data());
+    target = &targetView;
+  }
+  // Dependencies ran in an earlier level: their confidences include this step.
+  for (std::size_t d = 0; d < pair.dependencies.size(); ++d)
+    run.dependencies[d] = confidences_[pair.dependencies[d]];
+  stage = ModelError::Stage::Inverse;
+  const CommandBuffer commands(run.commandOut.data());
+  model.inverse(current, target, DependencyView(run.dependencies.data(), run.dependencies.size()), commands);
+  stage = ModelError::Stage::Forward;
+  model.forward(current, commands, StateBuffer(run.predictionOut.data()));
+  run.pending = true;
+}
+
+std::unique_ptr<StepRunner::TypedRun> StepRunner::makeTypedRun(const TypedPair& pair) {
+  std::unique_ptr<TypedRun> run(new TypedRun);
+  const std::size_t size = pair.aspects_.size();
+  run->current.assign(size, nullptr);
+  run->target.assign(size, nullptr);
+  // Every slot is stored once, here: later writes go through the addresses
+  // and never add a slot, so the addresses stay valid.
+  for (const TypedSlot& slot : pair.aspects_) slot.prepare(run->prediction, slot.key);
+  for (const TypedSlot& slot : pair.commands_) slot.prepare(run->commands, slot.key);
+  for (const TypedSlot& slot : pair.aspects_) {
+    const void* value = slot.get(run->prediction, slot.key);
+    run->predicted.push_back(value);
+    run->predictionOut.push_back(const_cast<void*>(value));  // the runner owns prediction
+  }
+  for (const TypedSlot& slot : pair.commands_)
+    run->commandOut.push_back(const_cast<void*>(slot.get(run->commands, slot.key)));
+  return run;
 }
 
 // 3. This step's errors, in registration order whatever the thread count.
@@ -197,6 +268,7 @@ void StepRunner::runUnits(const Schedule& schedule, const Unit* units, std::size
       prefetch(next.prediction.get());
       prefetch(nextPair.inverse.get());
       prefetch(nextPair.forward.get());
+      prefetch(next.typed.get());
     }
     runPair(schedule.at(i), runs_[i], step);
   }
@@ -216,6 +288,11 @@ void StepRunner::adopt(const Schedule& schedule) {
     if (pair.index < kept) continue;
     PairRun& run = runs[p];
     run.index = pair.index;
+    if (pair.typed) {
+      run.typed = makeTypedRun(*pair.typed);
+      run.typed->dependencies.assign(pair.dependencies.size(), 0.0);
+      continue;
+    }
     for (std::size_t dependency : pair.dependencies)
       run.dependencies[schedule.at(schedule.positionOf(dependency)).name] = confidences_[dependency];
     for (std::size_t dependency : pair.dependencies)

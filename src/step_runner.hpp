@@ -11,10 +11,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <exception>
+#include <memory>
 #include <vector>
 
 #include <hammer/confidence.hpp>
 #include <hammer/state.hpp>
+#include <hammer/typed_pair.hpp>
 
 #include "fork_join_pool.hpp"
 #include "schedule.hpp"
@@ -94,6 +96,22 @@ class StepRunner {
   void setConfidences(double value);
 
  private:
+  /**
+   * What a TypedPair carries: its views as arrays of value addresses, and
+   * the buffers its commands and predictions are written into in place.
+   */
+  struct TypedRun {
+    std::vector<const void*> current;    // this step's State, one address per subscription
+    std::vector<const void*> target;     // this step's target likewise
+    std::vector<const void*> predicted;  // into prediction, same order
+    std::vector<void*> predictionOut;    // the same addresses, writable
+    std::vector<void*> commandOut;       // into commands, one per declared command
+    State prediction;                    // owned by the runner, never handed out
+    Signals commands;                    // likewise
+    std::vector<double> dependencies;    // same order as PairSpec::dependencies
+    bool pending = false;                // prediction holds a prediction for this step
+  };
+
   /** What a pair carries from one step to the next. */
   struct PairRun {
     std::size_t index = 0;                  // registration order
@@ -104,6 +122,7 @@ class StepRunner {
     ConfidenceMap dependencies;             // handed to the inverse model; only the values change
     std::vector<double*> dependencyValues;  // into dependencies, same order as PairSpec::dependencies
     std::exception_ptr error;               // this step's failure, if any
+    std::unique_ptr<TypedRun> typed;        // for a TypedPair
   };
   /** One level's batch, carried across the pool to runChunk(). */
   struct Batch {
@@ -120,6 +139,9 @@ class StepRunner {
   static void runChunk(void* batch, std::size_t chunk);
   void runUnits(const Schedule& schedule, const Unit* units, std::size_t count, const StepInput& step);
   void runPair(const PairSpec& pair, PairRun& run, const StepInput& step);
+  void runTyped(const PairSpec& pair, TypedRun& run, const StepInput& step, ModelError::Stage& stage);
+  void addDelta(const PairSpec& pair, double delta, const StepInput& step);
+  static std::unique_ptr<TypedRun> makeTypedRun(const TypedPair& pair);
   void bind(const PairSpec& pair, PairRun& run, const StepInput& step);
   void evaluate(const PairSpec& pair, PairRun& run, const StepInput& step);
   void predict(const PairSpec& pair, PairRun& run, const StepInput& step, ModelError::Stage& stage);

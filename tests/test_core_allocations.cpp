@@ -308,6 +308,46 @@ TEST_P(CoreAllocations, PaperStyleModelsReuseReleasedStorage) {
   }
 }
 
+/** A pair on typed handles: prediction = current, confidence = -sum |error|. */
+class TypedCopy : public TypedPair {
+ public:
+  TypedCopy(const std::string& name, const StringVector& aspects) : TypedPair(name) {
+    for (const std::string& a : aspects) {
+      aspects_.push_back(subscribe<double>(a));
+      commands_.push_back(command<double>(a));
+    }
+  }
+
+ protected:
+  void inverse(const StateView& current, const StateView*, const DependencyView&,
+               const CommandBuffer& out) override {
+    for (std::size_t k = 0; k < aspects_.size(); ++k) out[commands_[k]] = current[aspects_[k]];
+  }
+  void forward(const StateView&, const CommandBuffer& in, const StateBuffer& next) override {
+    for (std::size_t k = 0; k < aspects_.size(); ++k) next[aspects_[k]] = in[commands_[k]];
+  }
+  double confidence(const StateView& actual, const StateView& predicted) override {
+    double sum = 0.0;
+    for (const Aspect<double>& a : aspects_) sum -= std::fabs(actual[a] - predicted[a]);
+    return sum;
+  }
+
+ private:
+  std::vector<Aspect<double>> aspects_;
+  std::vector<Command<double>> commands_;
+};
+
+// Typed pairs write commands and predictions into the Core's buffers: no
+// allocation at all, whatever the threads.
+TEST_P(CoreAllocations, TypedPairsAllocateNothing) {
+  Core::Ptr core = makeCore();
+  for (std::size_t p = 0; p < 8; ++p)
+    core->registerPair(boost::make_shared<TypedCopy>("typed" + std::to_string(p), subscriptionsOf(p)));
+  const std::vector<State::KPtr> states = makeStates(16, 0.0);
+  const std::vector<State::KPtr> targets = makeStates(16, 1.0);
+  EXPECT_EQ(allocationsOfSteps(*core, states, targets, 3, 300), 0u);
+}
+
 // A prediction a model keeps is never recycled under it: make() reuses only
 // what nobody holds.
 TEST_P(CoreAllocations, KeptPredictionNeverChanges) {

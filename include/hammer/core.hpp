@@ -17,6 +17,7 @@
 #include <hammer/forward_model.hpp>
 #include <hammer/inverse_model.hpp>
 #include <hammer/state.hpp>
+#include <hammer/typed_pair.hpp>
 
 namespace HAMMER {
 
@@ -65,8 +66,8 @@ struct PairOptions {
 
 /** Told to step observers after each completed step. */
 struct StepInfo {
-  std::uint64_t step;        ///< index of the step (see ModelError::step)
-  std::size_t failedPairs;   ///< pairs that reported an error in this step
+  std::uint64_t step;       ///< index of the step (see ModelError::step)
+  std::size_t failedPairs;  ///< pairs that reported an error in this step
 };
 
 /**
@@ -128,9 +129,19 @@ class Core {
   void registerPair(const InverseModel::Ptr& inverse, const ForwardModel::Ptr& forward,
                     const PairOptions& options);
 
+  /**
+   * Registers a pair written on typed handles (see TypedPair), named after
+   * it. Its aspects and commands are resolved here, once; it uses its own
+   * confidence() rather than a confidence function.
+   * @throws RegistrationError on a null pair, a duplicate name, an unknown
+   * dependency, or PairOptions::confidence set
+   */
+  void registerPair(const TypedPair::Ptr& pair);
+  void registerPair(const TypedPair::Ptr& pair, const PairOptions& options);
+
   /** Sets the Core-wide confidence function (required before the first step). */
   void setConfidenceFunction(const ConfidenceFunction& function);
-  /** Overrides the confidence function of one pair. @throws UsageError if unknown */
+  /** Overrides the confidence function of one pair. @throws UsageError if unknown or a TypedPair */
   void setConfidenceFunction(const std::string& pair, const ConfidenceFunction& function);
 
   /**

@@ -11,4 +11,5 @@
 #include <hammer/forward_model.hpp>
 #include <hammer/inverse_model.hpp>
 #include <hammer/state.hpp>
+#include <hammer/typed_pair.hpp>
 #include <hammer/version.hpp>

@@ -176,6 +176,18 @@ class Dictionary {
    * @return the first id that @p source lacks, or kNoAspect if it holds all.
    */
   std::uint32_t bindView(const Dictionary& source, const std::vector<std::uint32_t>& ids);
+  /**
+   * Address of the value of @p id if its type is exactly @p type as cached
+   * by put(), else nullptr: the caller then asks get<T>(), which checks
+   * fully (internal; used by the Core to bind typed pairs).
+   */
+  const void* valueIf(std::uint32_t id, const std::type_info& type) const noexcept {
+    const std::int32_t pos = position(id);
+    if (pos < 0) return nullptr;
+    const Slot& slot = storage()[static_cast<std::size_t>(pos)];
+    return slot.type == &type ? slot.data : nullptr;
+  }
+
   /** Keeps @p owner (the source of this view) alive as long as this view. */
   void pin(const boost::shared_ptr<const void>& owner) { pin_ = owner; }
   /** True if this dictionary is a view of another one. */

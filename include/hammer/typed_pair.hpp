@@ -1,0 +1,234 @@
+#pragma once
+
+/** @file
+ * Typed pairs: an inverse model, a forward model and a confidence function
+ * written on typed aspect handles, for code that wants to run at the cost of
+ * a hand-written loop.
+ */
+
+#include <boost/shared_ptr.hpp>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <typeinfo>
+#include <vector>
+
+#include <hammer/aspect_key.hpp>
+#include <hammer/detail/dictionary.hpp>
+#include <hammer/state.hpp>
+
+namespace HAMMER {
+
+namespace detail {
+class StepRunner;
+class Registry;
+
+/** What a typed pair declared about one aspect or command (internal). */
+struct TypedSlot {
+  AspectKey key;
+  const std::type_info* type;
+  // The value of key in a dictionary, with the dictionary's full checks
+  // (MissingAspectError, AspectTypeError naming both types): the slow path.
+  const void* (*get)(const Dictionary& from, const AspectKey& key);
+  // Stores a default-constructed value, so that the buffer has its slot.
+  void (*prepare)(Dictionary& into, const AspectKey& key);
+};
+
+template <class T>
+struct TypedSlotOf {
+  static const void* get(const Dictionary& from, const AspectKey& key) { return &from.get<T>(key); }
+  static void prepare(Dictionary& into, const AspectKey& key) { into.put<T>(key, T()); }
+};
+}  // namespace detail
+
+/** A typed handle to one subscribed aspect of a TypedPair (see TypedPair::subscribe). */
+template <class T>
+class Aspect {
+ public:
+  Aspect() = default;
+  /** Position of the aspect in the pair's subscriptions. */
+  std::size_t index() const { return index_; }
+
+ private:
+  friend class TypedPair;
+  explicit Aspect(std::size_t index) : index_(index) {}
+  std::size_t index_ = 0;
+};
+
+/** A typed handle to one command a TypedPair's inverse model sends its forward model. */
+template <class T>
+class Command {
+ public:
+  Command() = default;
+  std::size_t index() const { return index_; }
+
+ private:
+  friend class TypedPair;
+  explicit Command(std::size_t index) : index_(index) {}
+  std::size_t index_ = 0;
+};
+
+/**
+ * One pair's subscribed aspects at one step, read through typed handles:
+ * view[x] is one indexed load, the type having been checked when the Core
+ * bound the view. Valid only during the call it is passed to.
+ */
+class StateView {
+ public:
+  template <class T>
+  const T& operator[](const Aspect<T>& aspect) const {
+    return *static_cast<const T*>(values_[aspect.index()]);
+  }
+  std::size_t size() const { return size_; }
+
+ private:
+  friend class detail::StepRunner;
+  StateView(const void* const* values, std::size_t size) : values_(values), size_(size) {}
+  const void* const* values_;
+  std::size_t size_;
+};
+
+/** A buffer the Core owns, written in place through typed handles (the pair's prediction). */
+class StateBuffer {
+ public:
+  template <class T>
+  T& operator[](const Aspect<T>& aspect) const {
+    return *static_cast<T*>(values_[aspect.index()]);
+  }
+
+ private:
+  friend class detail::StepRunner;
+  explicit StateBuffer(void* const* values) : values_(values) {}
+  void* const* values_;
+};
+
+/** The commands of one step, written by inverse() and read by forward(). */
+class CommandBuffer {
+ public:
+  template <class T>
+  T& operator[](const Command<T>& command) const {
+    return *static_cast<T*>(values_[command.index()]);
+  }
+
+ private:
+  friend class detail::StepRunner;
+  explicit CommandBuffer(void* const* values) : values_(values) {}
+  void* const* values_;
+};
+
+/** The confidences of a pair's dependencies, in the order of TypedPair::dependencies(). */
+class DependencyView {
+ public:
+  double operator[](std::size_t i) const { return values_[i]; }
+  std::size_t size() const { return size_; }
+
+ private:
+  friend class detail::StepRunner;
+  DependencyView(const double* values, std::size_t size) : values_(values), size_(size) {}
+  const double* values_;
+  std::size_t size_;
+};
+
+/**
+ * A pair written on typed handles: the fast way to write one.
+ *
+ * The constructor declares the aspects the pair subscribes to and the
+ * commands its inverse model sends, each as a typed handle; the Core
+ * resolves them once, at registration. Every step it then binds the pair's
+ * view of the step's State (a position lookup and a type check per aspect),
+ * and calls three member functions, each one indirect call: confidence()
+ * on last step's prediction, inverse() and forward(). Commands and
+ * predictions live in buffers the Core owns and that are written in place:
+ * no State, Signals or reference count per pair per step.
+ *
+ * @code
+ *   class Approach : public TypedPair {
+ *    public:
+ *     Approach() : TypedPair("approach"), x_(subscribe<double>("x")), vx_(command<double>("vx")) {}
+ *    protected:
+ *     void inverse(const StateView& current, const StateView* target, const DependencyView&,
+ *                  const CommandBuffer& out) override {
+ *       out[vx_] = (target != nullptr ? (*target)[x_] : 0.0) - current[x_];
+ *     }
+ *     void forward(const StateView& current, const CommandBuffer& in, const StateBuffer& next) override {
+ *       next[x_] = current[x_] + 0.5 * in[vx_];
+ *     }
+ *     double confidence(const StateView& actual, const StateView& predicted) override {
+ *       return 1.0 - std::fabs(actual[x_] - predicted[x_]);
+ *     }
+ *    private:
+ *     Aspect<double> x_;
+ *     Command<double> vx_;
+ *   };
+ *   core->registerPair(boost::make_shared<Approach>());
+ * @endcode
+ *
+ * Aspect and command types must be default-constructible and copyable; a
+ * step whose State holds an aspect of another type fails for this pair with
+ * an AspectTypeError naming the aspect and both types, a missing one with a
+ * MissingAspectError, as for other pairs. Exclusion groups, dependencies and
+ * Core-wide settings apply as to any pair; the Core-wide confidence function
+ * does not (the pair has its own).
+ *
+ * Thread safety: the Core never runs one pair concurrently with itself; a
+ * TypedPair object must be registered once.
+ */
+class TypedPair {
+ public:
+  typedef boost::shared_ptr<TypedPair> Ptr;
+
+  virtual ~TypedPair();
+  TypedPair(const TypedPair&) = delete;
+  TypedPair& operator=(const TypedPair&) = delete;
+
+  const std::string& name() const { return name_; }
+  /** Names of the subscribed aspects, in declaration order. */
+  const StringVector& subscriptions() const { return subscriptions_; }
+  /** Names of the pairs whose confidences inverse() reads. */
+  const StringVector& dependencies() const { return dependencies_; }
+
+ protected:
+  /** @throws RegistrationError if @p name is empty or a dependency is empty or repeated */
+  explicit TypedPair(const std::string& name, const StringVector& dependencies = StringVector());
+
+  /** Declares a subscribed aspect of type T. @throws RegistrationError if declared twice */
+  template <class T>
+  Aspect<T> subscribe(const std::string& aspect) {
+    declare(aspects_, subscriptions_, aspect, typeid(T), &detail::TypedSlotOf<T>::get,
+            &detail::TypedSlotOf<T>::prepare, "subscriptions");
+    return Aspect<T>(aspects_.size() - 1);
+  }
+  /** Declares a command of type T. @throws RegistrationError if declared twice */
+  template <class T>
+  Command<T> command(const std::string& name) {
+    declare(commands_, commandNames_, name, typeid(T), &detail::TypedSlotOf<T>::get,
+            &detail::TypedSlotOf<T>::prepare, "commands");
+    return Command<T>(commands_.size() - 1);
+  }
+
+  /** The inverse model: writes this step's commands. @p target is null without a target. */
+  virtual void inverse(const StateView& current, const StateView* target, const DependencyView& dependencies,
+                       const CommandBuffer& commands) = 0;
+  /** The forward model: writes the prediction of every subscribed aspect for the next step. */
+  virtual void forward(const StateView& current, const CommandBuffer& commands,
+                       const StateBuffer& prediction) = 0;
+  /** Change of the confidence: @p actual as it arrived, @p predicted as forward() wrote it a step earlier. */
+  virtual double confidence(const StateView& actual, const StateView& predicted) = 0;
+
+ private:
+  friend class detail::StepRunner;
+  friend class detail::Registry;
+
+  void declare(std::vector<detail::TypedSlot>& slots, StringVector& names, const std::string& name,
+               const std::type_info& type, const void* (*get)(const detail::Dictionary&, const AspectKey&),
+               void (*prepare)(detail::Dictionary&, const AspectKey&), const char* what);
+
+  std::string name_;
+  StringVector subscriptions_;
+  StringVector dependencies_;
+  StringVector commandNames_;
+  std::vector<detail::TypedSlot> aspects_;
+  std::vector<detail::TypedSlot> commands_;
+};
+
+}  // namespace HAMMER

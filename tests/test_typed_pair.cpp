@@ -1,0 +1,152 @@
+// TypedPair: pairs on typed handles compute what the same pairs compute on
+// the string API (bit for bit, for 1, 2 and 4 threads), report wrong and
+// missing aspects like other pairs, and take part in hierarchies.
+
+#include <gtest/gtest.h>
+
+#include <boost/make_shared.hpp>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <hammer/hammer.hpp>
+
+#include "support/tiny_pairs.hpp"
+
+using namespace HAMMER;
+using namespace HAMMER::testing;
+
+namespace {
+
+/** The pair of tinySpec() on typed handles: u = goal - x, prediction = x + 0.5 u. */
+class TypedTiny : public TypedPair {
+ public:
+  explicit TypedTiny(const TinyPairSpec& spec, const StringVector& dependencies = StringVector())
+      : TypedPair(spec.name, dependencies), goal_(spec.goal) {
+    for (const std::string& a : spec.aspects) {
+      aspects_.push_back(subscribe<double>(a));
+      commands_.push_back(command<double>("u_" + a));
+    }
+  }
+  std::vector<double> seenDependencies;
+
+ protected:
+  void inverse(const StateView& current, const StateView*, const DependencyView& dependencies,
+               const CommandBuffer& out) override {
+    seenDependencies.assign(dependencies.size(), 0.0);
+    for (std::size_t d = 0; d < dependencies.size(); ++d) seenDependencies[d] = dependencies[d];
+    for (std::size_t k = 0; k < aspects_.size(); ++k) out[commands_[k]] = goal_ - current[aspects_[k]];
+  }
+  void forward(const StateView& current, const CommandBuffer& in, const StateBuffer& next) override {
+    for (std::size_t k = 0; k < aspects_.size(); ++k)
+      next[aspects_[k]] = current[aspects_[k]] + 0.5 * in[commands_[k]];
+  }
+  double confidence(const StateView& actual, const StateView& predicted) override {
+    double sum = 0.0;
+    for (const Aspect<double>& a : aspects_) sum += std::fabs(actual[a] - predicted[a]);
+    return -sum;
+  }
+
+ private:
+  double goal_;
+  std::vector<Aspect<double>> aspects_;
+  std::vector<Command<double>> commands_;
+};
+
+class TypedPairs : public ::testing::TestWithParam<std::size_t> {
+ protected:
+  Core::Ptr makeCore() const {
+    CoreOptions options;
+    options.threads = GetParam();
+    options.inlineThreshold = std::chrono::nanoseconds(0);  // every level on the pool
+    return Core::make(options);
+  }
+};
+
+INSTANTIATE_TEST_SUITE_P(Threads, TypedPairs, ::testing::Values(1u, 2u, 4u));
+
+TEST_P(TypedPairs, SameConfidencesAsTheStringApiBitForBit) {
+  const std::size_t pairs = 40;
+  const std::size_t steps = 30;
+  std::vector<TinyPairSpec> specs;
+  for (std::size_t k = 0; k < pairs; ++k) specs.push_back(tinySpec(k));
+  Core::Ptr typed = makeCore();
+  Core::Ptr strings = makeCore();
+  strings->setConfidenceFunction(absoluteErrorConfidence);
+  for (const TinyPairSpec& spec : specs) {
+    typed->registerPair(boost::make_shared<TypedTiny>(spec));
+    registerTinyPair(*strings, spec);
+  }
+  for (std::size_t t = 0; t < steps; ++t) {
+    const State::Ptr state = makeState(t);
+    typed->step(state);
+    strings->step(state);
+  }
+  const std::vector<double> reference = tinyReference(specs, steps);
+  const ConfidenceMap a = typed->confidences();
+  const ConfidenceMap b = strings->confidences();
+  for (std::size_t k = 0; k < pairs; ++k) {
+    EXPECT_EQ(a.at(specs[k].name), reference[k]) << specs[k].name;
+    EXPECT_EQ(a.at(specs[k].name), b.at(specs[k].name)) << specs[k].name;
+  }
+}
+
+TEST_P(TypedPairs, WrongTypeAndMissingAspectNameTheAspectAndTheCoreGoesOn) {
+  Core::Ptr core = makeCore();
+  core->registerPair(boost::make_shared<TypedTiny>(tinySpec(0)));
+  core->step(makeState(0));
+  State::Ptr wrong = State::make();
+  wrong->put<int>(aspectName(0), 3);
+  wrong->put<double>(aspectName(1), 0.5);
+  try {
+    core->step(wrong);
+    FAIL() << "no error";
+  } catch (const ModelError& error) {
+    EXPECT_EQ(error.pair(), "pair0");
+    EXPECT_EQ(error.stage(), ModelError::Stage::Input);
+    try {
+      std::rethrow_exception(error.original());
+    } catch (const AspectTypeError& original) {
+      EXPECT_NE(std::string(original.what()).find("a0"), std::string::npos) << original.what();
+      EXPECT_NE(std::string(original.what()).find("int"), std::string::npos) << original.what();
+      EXPECT_NE(std::string(original.what()).find("double"), std::string::npos) << original.what();
+    }
+  }
+  State::Ptr missing = State::make();
+  missing->put<double>(aspectName(0), 0.5);
+  EXPECT_THROW(core->step(missing), ModelError);
+  // The failing steps left the confidence alone and no prediction: the next
+  // good step predicts again, the one after evaluates.
+  const double before = core->confidence("pair0");
+  core->step(makeState(1));
+  EXPECT_EQ(core->confidence("pair0"), before);
+  core->step(makeState(2));
+  EXPECT_NE(core->confidence("pair0"), before);
+}
+
+TEST_P(TypedPairs, DependOnOtherPairsAndKeepTheirOwnConfidence) {
+  Core::Ptr core = makeCore();
+  core->setConfidenceFunction(absoluteErrorConfidence);
+  registerTinyPair(*core, tinySpec(1));
+  auto top = boost::make_shared<TypedTiny>(tinySpec(2), StringVector{"pair1"});
+  core->registerPair(top);
+  EXPECT_EQ(core->levels(), 2u);
+  for (std::size_t t = 0; t < 5; ++t) core->step(makeState(t));
+  ASSERT_EQ(top->seenDependencies.size(), 1u);
+  EXPECT_EQ(top->seenDependencies[0], core->confidence("pair1"));
+  EXPECT_THROW(core->setConfidenceFunction("pair2", absoluteErrorConfidence), UsageError);
+  PairOptions withFunction;
+  withFunction.confidence = absoluteErrorConfidence;
+  EXPECT_THROW(core->registerPair(boost::make_shared<TypedTiny>(tinySpec(3)), withFunction),
+               RegistrationError);
+  EXPECT_THROW(core->registerPair(TypedPair::Ptr()), RegistrationError);
+  EXPECT_THROW(core->registerPair(boost::make_shared<TypedTiny>(tinySpec(1))),
+               RegistrationError);  // duplicate
+}
+
+TEST(TypedPair, DeclaringAnAspectTwiceIsARegistrationError) {
+  TinyPairSpec spec{"twice", {"a0", "a0"}, 0.0};
+  EXPECT_THROW(TypedTiny{spec}, RegistrationError);
+}
+
+}  // namespace
