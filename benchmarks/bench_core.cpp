@@ -13,10 +13,15 @@
 //   bench_core --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true
 //
 // Variants: floor (serial loop), floor_pool (the loop on HAMMER's fork-join
-// pool), floor_tbb (the loop on tbb::parallel_for, when TBB is found), key
-// (models on AspectKey handles with recycled Signals and predictions),
-// string (the paper's string API, new Signals and State every step), flat
-// (the hierarchy's pairs registered without dependencies).
+// pool), floor_tbb (the loop on tbb::parallel_for, when TBB is found), typed
+// (a TypedPair on typed handles, when the library has it), key (models on
+// AspectKey handles with recycled Signals and predictions), string (the
+// paper's string API, new Signals and State every step), readme (the pair
+// as README.md writes one: SimpleInverseModel/SimpleForwardModel::make on
+// lambdas, string names, make() per call), flat (the hierarchy's pairs
+// registered without dependencies). Every Core variant runs under both
+// drives: step() and, suffixed _uw, update() then wait(). Allocations are
+// counted per pair per step and printed beside every ratio.
 
 #include <benchmark/benchmark.h>
 
@@ -51,6 +56,18 @@ const Trajectory& data() {
   return trajectory;
 }
 
+/** How the benchmark drives the Core: step(), or update() then wait() as README.md does. */
+enum class Drive { Step, UpdateWait };
+
+inline void drive(Core& core, Drive how, const State::KPtr& current, const State::KPtr& target) {
+  if (how == Drive::Step) {
+    core.step(current, target);
+  } else {
+    core.update(current, target);
+    core.wait();
+  }
+}
+
 std::string workloadName(Kernel kernel, bool hierarchy) {
   return std::string(hierarchy ? "hier_" : "") + (kernel == Kernel::Tiny ? "tiny" : "heavy");
 }
@@ -60,14 +77,14 @@ std::string workloadName(Kernel kernel, bool hierarchy) {
 /** A Core with a workload, checked against the floor once, kept across repetitions. */
 struct CoreFixture {
   Core::Ptr core;
-  std::vector<boost::shared_ptr<BenchForward>> forwards;
+  std::vector<boost::shared_ptr<const ReachSource>> forwards;
   std::size_t pairs = 0;
   std::size_t t = 0;
-  std::string error;  // why the Core does not match the floor, if it does not
+  std::string error;               // why the Core does not match the floor, if it does not
   double allocationsPerStep = -1;  // measured on the first run
 };
 
-std::string compare(const Core& core, const std::vector<boost::shared_ptr<BenchForward>>& forwards,
+std::string compare(const Core& core, const std::vector<boost::shared_ptr<const ReachSource>>& forwards,
                     const Floor& floor, Kernel kernel) {
   const ConfidenceMap confidences = core.confidences();
   for (std::size_t p = 0; p < floor.pairs(); ++p) {
@@ -94,11 +111,11 @@ std::string compare(const Core& core, const std::vector<boost::shared_ptr<BenchF
  * @param n low-level pairs; @param flat registers the hierarchy's pair count
  * without dependencies
  */
-CoreFixture& coreFixture(Kernel kernel, bool hierarchy, bool flat, Api api, std::size_t n,
+CoreFixture& coreFixture(Kernel kernel, bool hierarchy, bool flat, Api api, Drive how, std::size_t n,
                          std::size_t threads) {
   static std::map<std::string, std::unique_ptr<CoreFixture>> cache;
   std::ostringstream key;
-  key << int(kernel) << hierarchy << flat << int(api) << '/' << n << '/' << threads;
+  key << int(kernel) << hierarchy << flat << int(api) << int(how) << '/' << n << '/' << threads;
   std::unique_ptr<CoreFixture>& slot = cache[key.str()];
   if (slot) return *slot;
   slot.reset(new CoreFixture);
@@ -112,16 +129,16 @@ CoreFixture& coreFixture(Kernel kernel, bool hierarchy, bool flat, Api api, std:
   fixture.pairs = pairCount(low, dependent);
   Floor floor(low, kernel, dependent);
   for (; fixture.t < kVerifySteps; ++fixture.t) {
-    fixture.core->step(data().currentStates[fixture.t], data().targetStates[fixture.t]);
+    drive(*fixture.core, how, data().currentStates[fixture.t], data().targetStates[fixture.t]);
     floor.step(data(), fixture.t);
   }
   fixture.error = compare(*fixture.core, fixture.forwards, floor, kernel);
   return fixture;
 }
 
-void runCore(benchmark::State& state, Kernel kernel, bool hierarchy, bool flat, Api api,
+void runCore(benchmark::State& state, Kernel kernel, bool hierarchy, bool flat, Api api, Drive how,
              std::size_t n, std::size_t threads) {
-  CoreFixture& fixture = coreFixture(kernel, hierarchy, flat, api, n, threads);
+  CoreFixture& fixture = coreFixture(kernel, hierarchy, flat, api, how, n, threads);
   if (!fixture.error.empty()) {
     state.SkipWithError(fixture.error.c_str());
     return;
@@ -134,17 +151,18 @@ void runCore(benchmark::State& state, Kernel kernel, bool hierarchy, bool flat, 
     const std::uint64_t before = allocationCount();
     for (std::size_t i = 0; i < kAllocationSteps; ++i) {
       const std::size_t t = fixture.t++ % kSteps;
-      core.step(input.currentStates[t], input.targetStates[t]);
+      drive(core, how, input.currentStates[t], input.targetStates[t]);
     }
     fixture.allocationsPerStep =
         static_cast<double>(allocationCount() - before) / static_cast<double>(kAllocationSteps);
   }
   for (auto _ : state) {
     const std::size_t t = fixture.t++ % kSteps;
-    core.step(input.currentStates[t], input.targetStates[t]);
+    drive(core, how, input.currentStates[t], input.targetStates[t]);
   }
   state.counters["pairs"] = static_cast<double>(fixture.pairs);
   state.counters["allocs/step"] = fixture.allocationsPerStep;
+  state.counters["allocs/pair"] = fixture.allocationsPerStep / static_cast<double>(fixture.pairs);
 }
 
 // ---------------------------------------------------------- floor runs
@@ -226,8 +244,8 @@ void tbbStep(tbb::task_arena& arena, Floor& floor, std::size_t t) {
 }
 #endif
 
-void runFloor(benchmark::State& state, Kernel kernel, bool hierarchy, FloorKind kind,
-              std::size_t n, std::size_t threads) {
+void runFloor(benchmark::State& state, Kernel kernel, bool hierarchy, FloorKind kind, std::size_t n,
+              std::size_t threads) {
   const Trajectory& input = data();
   Floor floor(n, kernel, hierarchy);
   std::unique_ptr<PoolFloor> pool;
@@ -298,7 +316,7 @@ class TableReporter : public benchmark::ConsoleReporter {
       if (result.median && !median) continue;
       result.median = median;
       result.ns = run.GetAdjustedRealTime() * 1e9 / benchmark::GetTimeUnitMultiplier(run.time_unit);
-      auto allocs = run.counters.find("allocs/step");
+      auto allocs = run.counters.find("allocs/pair");
       if (allocs != run.counters.end()) result.allocs = allocs->second.value;
     }
   }
@@ -338,70 +356,86 @@ double allocs(const TableReporter& r, const std::string& benchmark) {
 
 double ratio(double a, double b) { return a < 0 || b <= 0 ? -1 : a / b; }
 
+/** "ratio (allocations per pair per step)" of @p variant against @p floor, or "–". */
+std::string ratioCell(const TableReporter& r, const std::string& variant, double floor) {
+  const double time = ns(r, variant);
+  if (time < 0 || floor <= 0) return "–";
+  return cell(time / floor, "%.2f") + " (" + cell(allocs(r, variant), "%.1f") + ")";
+}
+
+/** The Core variants of the tables, as benchmark names and as table labels. */
+struct Variant {
+  const char* name;
+  const char* label;
+};
+
+std::vector<Variant> variantsOf(bool tinyFlat) {
+  std::vector<Variant> variants;
+#ifdef HAMMER_BENCH_HAVE_TYPED
+  variants.push_back({"typed", "typed handles"});
+#endif
+  variants.push_back({"key", "AspectKey, recycled buffers"});
+  if (tinyFlat) {
+    variants.push_back({"string", "string API, make() per call"});
+    variants.push_back({"readme", "as README.md (Simple*Model, strings, make())"});
+  }
+  return variants;
+}
+
 void printTables(const TableReporter& r) {
-  std::printf("\n### tiny, 1 thread (ratio = Core step / floor step)\n\n");
-  std::printf("| N | floor ns/step | floor ns/pair | key ns/step | key ns/pair | key ratio | "
-              "string ns/step | string ratio | key allocs/step | string allocs/step |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "\nCells: ratio to the floor (allocations per pair per step). step = Core::step(); "
+      "u+w = Core::update() then Core::wait().\n");
+  std::printf("\n### tiny, 1 thread\n\n| N | floor ns/pair |");
+  const std::vector<Variant> tiny = variantsOf(true);
+  for (const Variant& v : tiny) std::printf(" %s, step | %s, u+w |", v.label, v.label);
+  std::printf("\n|---|---|");
+  for (std::size_t i = 0; i < tiny.size(); ++i) std::printf("---|---|");
+  std::printf("\n");
   for (std::size_t n : kSizes) {
     const double floor = ns(r, name("tiny", "floor", n));
-    const double key = ns(r, name("tiny", "key", n, 1));
-    const double str = ns(r, name("tiny", "string", n, 1));
-    const double dn = static_cast<double>(n);
-    std::printf("| %zu | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", n,
-                cell(floor, "%.0f").c_str(), cell(ratio(floor, dn), "%.1f").c_str(),
-                cell(key, "%.0f").c_str(), cell(ratio(key, dn), "%.1f").c_str(),
-                cell(ratio(key, floor), "%.2f").c_str(), cell(str, "%.0f").c_str(),
-                cell(ratio(str, floor), "%.2f").c_str(),
-                cell(allocs(r, name("tiny", "key", n, 1)), "%.1f").c_str(),
-                cell(allocs(r, name("tiny", "string", n, 1)), "%.1f").c_str());
+    std::printf("| %zu | %s |", n, cell(ratio(floor, static_cast<double>(n)), "%.1f").c_str());
+    for (const Variant& v : tiny)
+      std::printf(" %s | %s |", ratioCell(r, name("tiny", v.name, n, 1), floor).c_str(),
+                  ratioCell(r, name("tiny", std::string(v.name) + "_uw", n, 1), floor).c_str());
+    std::printf("\n");
   }
 
-  for (const char* workload : {"tiny", "heavy"}) {
-    const bool heavy = std::string(workload) == "heavy";
+  for (const char* workload : {"tiny", "heavy", "hier_tiny", "hier_heavy"}) {
+    const std::string w = workload;
+    const bool heavy = w.find("heavy") != std::string::npos;
+    const bool hier = w.compare(0, 5, "hier_") == 0;
     const double unit = heavy ? 1e3 : 1.0;
     const char* u = heavy ? "µs" : "ns";
-    std::printf("\n### %s, 1 and 2 threads (times per step in %s)\n\n", workload, u);
-    std::printf("| N | floor | floor_pool t2 | floor_tbb t2 | core t1 | ratio t1 | core t2 | ratio t2 | "
-                "speedup 1→2 | core t2 / tbb t2 | pool t2 / tbb t2 | allocs/step t2 |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("\n### %s, 1 and 2 threads (floor times per step in %s%s)\n\n", workload, u,
+                hier ? "; N + N/10 pairs in 2 levels, flat = the same pairs without dependencies" : "");
+    std::printf(
+        "| N | floor | floor_pool t2 | floor_tbb t2 | variant | t1 step | t1 u+w | t2 step | t2 u+w | "
+        "speedup 1→2 step | speedup 1→2 u+w |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::vector<Variant> variants = variantsOf(w == "tiny");
+    if (hier) variants.push_back({"flat", "flat (AspectKey)"});
     for (std::size_t n : kSizes) {
       const double floor = ns(r, name(workload, "floor", n));
       const double pool = ns(r, name(workload, "floor_pool", n, 2));
       const double tbb = ns(r, name(workload, "floor_tbb", n, 2));
-      const double c1 = ns(r, name(workload, "key", n, 1));
-      const double c2 = ns(r, name(workload, "key", n, 2));
-      std::printf("| %zu | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", n,
-                  cell(ratio(floor, unit), "%.2f").c_str(), cell(ratio(pool, unit), "%.2f").c_str(),
-                  cell(ratio(tbb, unit), "%.2f").c_str(), cell(ratio(c1, unit), "%.2f").c_str(),
-                  cell(ratio(c1, floor), "%.2f").c_str(), cell(ratio(c2, unit), "%.2f").c_str(),
-                  cell(ratio(c2, floor), "%.2f").c_str(), cell(ratio(c1, c2), "%.2f").c_str(),
-                  cell(ratio(c2, tbb), "%.2f").c_str(), cell(ratio(pool, tbb), "%.2f").c_str(),
-                  cell(allocs(r, name(workload, "key", n, 2)), "%.1f").c_str());
-    }
-  }
-
-  for (const char* workload : {"hier_tiny", "hier_heavy"}) {
-    const bool heavy = std::string(workload) == "hier_heavy";
-    const double unit = heavy ? 1e3 : 1.0;
-    const char* u = heavy ? "µs" : "ns";
-    std::printf("\n### %s: N + N/10 pairs in 2 levels (times per step in %s; flat = same pairs, "
-                "no dependencies)\n\n", workload, u);
-    std::printf("| N | floor | core t1 | ratio t1 | core t2 | ratio t2 | speedup 1→2 | flat t1 | "
-                "flat t2 | hier/flat t1 | hier/flat t2 |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
-    for (std::size_t n : kSizes) {
-      const double floor = ns(r, name(workload, "floor", n));
-      const double c1 = ns(r, name(workload, "key", n, 1));
-      const double c2 = ns(r, name(workload, "key", n, 2));
-      const double f1 = ns(r, name(workload, "flat", n, 1));
-      const double f2 = ns(r, name(workload, "flat", n, 2));
-      std::printf("| %zu | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", n,
-                  cell(ratio(floor, unit), "%.2f").c_str(), cell(ratio(c1, unit), "%.2f").c_str(),
-                  cell(ratio(c1, floor), "%.2f").c_str(), cell(ratio(c2, unit), "%.2f").c_str(),
-                  cell(ratio(c2, floor), "%.2f").c_str(), cell(ratio(c1, c2), "%.2f").c_str(),
-                  cell(ratio(f1, unit), "%.2f").c_str(), cell(ratio(f2, unit), "%.2f").c_str(),
-                  cell(ratio(c1, f1), "%.2f").c_str(), cell(ratio(c2, f2), "%.2f").c_str());
+      bool first = true;
+      for (const Variant& v : variants) {
+        const std::string step = v.name;
+        const std::string uw = step + "_uw";
+        std::printf(
+            "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n",
+            first ? std::to_string(n).c_str() : "", first ? cell(ratio(floor, unit), "%.2f").c_str() : "",
+            first ? cell(ratio(pool, unit), "%.2f").c_str() : "",
+            first ? cell(ratio(tbb, unit), "%.2f").c_str() : "", v.label,
+            ratioCell(r, name(workload, step, n, 1), floor).c_str(),
+            ratioCell(r, name(workload, uw, n, 1), floor).c_str(),
+            ratioCell(r, name(workload, step, n, 2), floor).c_str(),
+            ratioCell(r, name(workload, uw, n, 2), floor).c_str(),
+            cell(ratio(ns(r, name(workload, step, n, 1)), ns(r, name(workload, step, n, 2))), "%.2f").c_str(),
+            cell(ratio(ns(r, name(workload, uw, n, 1)), ns(r, name(workload, uw, n, 2))), "%.2f").c_str());
+        first = false;
+      }
     }
   }
   std::printf("\n");
@@ -422,13 +456,17 @@ void registerAll() {
               ->UseRealTime()
               ->Unit(unit);
         };
-        auto coreRun = [=](Api api, bool flat, const char* variant, std::size_t threads) {
-          benchmark::RegisterBenchmark(name(workload, variant, n, threads).c_str(),
-                                       [=](benchmark::State& s) {
-                                         runCore(s, kernel, hierarchy, flat, api, n, threads);
-                                       })
-              ->UseRealTime()
-              ->Unit(unit);
+        // Every Core variant under both drives: "<variant>" steps with step(), "<variant>_uw" with update() +
+        // wait().
+        auto coreRun = [=](Api api, bool flat, const std::string& variant, std::size_t threads) {
+          for (Drive how : {Drive::Step, Drive::UpdateWait}) {
+            const std::string label = how == Drive::Step ? variant : variant + "_uw";
+            benchmark::RegisterBenchmark(
+                name(workload, label, n, threads).c_str(),
+                [=](benchmark::State& s) { runCore(s, kernel, hierarchy, flat, api, how, n, threads); })
+                ->UseRealTime()
+                ->Unit(unit);
+          }
         };
         floorRun(FloorKind::Serial, "floor", 0);
         if (!hierarchy) {
@@ -437,10 +475,17 @@ void registerAll() {
           floorRun(FloorKind::Tbb, "floor_tbb", 2);
 #endif
         }
-        for (std::size_t threads : {1, 2}) coreRun(Api::Key, false, "key", threads);
-        if (kernel == Kernel::Tiny && !hierarchy) coreRun(Api::String, false, "string", 1);
-        if (hierarchy)
-          for (std::size_t threads : {1, 2}) coreRun(Api::Key, true, "flat", threads);
+        for (std::size_t threads : {1, 2}) {
+#ifdef HAMMER_BENCH_HAVE_TYPED
+          coreRun(Api::Typed, false, "typed", threads);
+#endif
+          coreRun(Api::Key, false, "key", threads);
+          if (kernel == Kernel::Tiny && !hierarchy) {
+            coreRun(Api::String, false, "string", threads);
+            coreRun(Api::Readme, false, "readme", threads);
+          }
+          if (hierarchy) coreRun(Api::Key, true, "flat", threads);
+        }
       }
     }
   }

@@ -8,6 +8,9 @@
 //   timed; the counters p50, p99 and max are the percentiles of the samples
 //   in microseconds (one sample per iteration, --gap_samples of them).
 //
+// Each runs under both drives: step(), and (suffixed _uw) update() then
+// wait(), as README.md drives the Core.
+//
 //   bench_latency [--gap_samples=300] [Google Benchmark flags]
 //
 // Every Core is checked against the floor before timing (see workloads.hpp).
@@ -54,7 +57,17 @@ Core::Ptr checkedCore(std::size_t n, std::size_t threads, std::size_t& t, std::s
   return core;
 }
 
-void backToBack(benchmark::State& state, std::size_t n, std::size_t threads) {
+/** One step, by step() or, as README.md drives the Core, by update() then wait(). */
+void drive(Core& core, bool updateWait, const State::KPtr& current, const State::KPtr& target) {
+  if (updateWait) {
+    core.update(current, target);
+    core.wait();
+  } else {
+    core.step(current, target);
+  }
+}
+
+void backToBack(benchmark::State& state, std::size_t n, std::size_t threads, bool updateWait) {
   std::size_t t = 0;
   std::string error;
   Core::Ptr core = checkedCore(n, threads, t, error);
@@ -64,11 +77,11 @@ void backToBack(benchmark::State& state, std::size_t n, std::size_t threads) {
   }
   for (auto _ : state) {
     const std::size_t i = t++ % kSteps;
-    core->step(data().currentStates[i], data().targetStates[i]);
+    drive(*core, updateWait, data().currentStates[i], data().targetStates[i]);
   }
 }
 
-void afterGap(benchmark::State& state, std::size_t n, std::size_t threads) {
+void afterGap(benchmark::State& state, std::size_t n, std::size_t threads, bool updateWait) {
   std::size_t t = 0;
   std::string error;
   Core::Ptr core = checkedCore(n, threads, t, error);
@@ -82,7 +95,7 @@ void afterGap(benchmark::State& state, std::size_t n, std::size_t threads) {
     std::this_thread::sleep_for(kGap);
     const std::size_t i = t++ % kSteps;
     const auto start = std::chrono::steady_clock::now();
-    core->step(data().currentStates[i], data().targetStates[i]);
+    drive(*core, updateWait, data().currentStates[i], data().targetStates[i]);
     const auto stop = std::chrono::steady_clock::now();
     const double seconds = std::chrono::duration<double>(stop - start).count();
     state.SetIterationTime(seconds);
@@ -90,8 +103,8 @@ void afterGap(benchmark::State& state, std::size_t n, std::size_t threads) {
   }
   std::sort(samples.begin(), samples.end());
   auto percentile = [&samples](double p) {
-    const std::size_t index = std::min(samples.size() - 1,
-                                       static_cast<std::size_t>(p * static_cast<double>(samples.size())));
+    const std::size_t index =
+        std::min(samples.size() - 1, static_cast<std::size_t>(p * static_cast<double>(samples.size())));
     return samples[index];
   };
   state.counters["p50_us"] = percentile(0.50);
@@ -103,15 +116,18 @@ void registerAll() {
   for (std::size_t n : {10, 100, 1000}) {
     for (std::size_t threads : {1, 2}) {
       const std::string suffix = std::to_string(n) + "/t" + std::to_string(threads);
-      benchmark::RegisterBenchmark(("latency/back_to_back/" + suffix).c_str(),
-                                   [=](benchmark::State& s) { backToBack(s, n, threads); })
-          ->UseRealTime()
-          ->Unit(benchmark::kMicrosecond);
-      benchmark::RegisterBenchmark(("latency/after_gap/" + suffix).c_str(),
-                                   [=](benchmark::State& s) { afterGap(s, n, threads); })
-          ->UseManualTime()
-          ->Iterations(static_cast<benchmark::IterationCount>(gapSamples))
-          ->Unit(benchmark::kMicrosecond);
+      for (bool updateWait : {false, true}) {
+        const std::string kind = updateWait ? "_uw/" : "/";
+        benchmark::RegisterBenchmark(("latency/back_to_back" + kind + suffix).c_str(),
+                                     [=](benchmark::State& s) { backToBack(s, n, threads, updateWait); })
+            ->UseRealTime()
+            ->Unit(benchmark::kMicrosecond);
+        benchmark::RegisterBenchmark(("latency/after_gap" + kind + suffix).c_str(),
+                                     [=](benchmark::State& s) { afterGap(s, n, threads, updateWait); })
+            ->UseManualTime()
+            ->Iterations(static_cast<benchmark::IterationCount>(gapSamples))
+            ->Unit(benchmark::kMicrosecond);
+      }
     }
   }
 }

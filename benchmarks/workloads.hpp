@@ -43,6 +43,13 @@
 
 #include <hammer/hammer.hpp>
 
+// The typed-handle variant exists only where the library has TypedPair, so
+// that the same benchmark source also measures an older library (the
+// before/after tables of docs/performance.md come from one run of both).
+#if __has_include(<hammer/typed_pair.hpp>)
+#define HAMMER_BENCH_HAVE_TYPED 1
+#endif
+
 namespace HAMMER {
 namespace bench {
 
@@ -205,8 +212,17 @@ struct JointCommand {
 
 /** Which per-step API a model uses. */
 enum class Api {
-  Key,    ///< AspectKey handles resolved once, recycled Signals and predictions
-  String  ///< the paper's string API, a new Signals and State every step
+  Key,     ///< AspectKey handles resolved once, recycled Signals and predictions
+  String,  ///< the paper's string API, a new Signals and State every step
+  Readme,  ///< as README.md writes a pair: SimpleInverseModel/SimpleForwardModel::make, strings, make()
+  Typed    ///< a TypedPair: typed handles, buffers owned by the Core
+};
+
+/** A model that remembers the arm's path length of its last heavy prediction. */
+class ReachSource {
+ public:
+  virtual ~ReachSource() = default;
+  virtual double lastReach() const = 0;
 };
 
 enum class Kernel { Tiny, Heavy };
@@ -270,7 +286,7 @@ class BenchInverse : public InverseModel {
 };
 
 /** Forward model: position + 0.8 * command; heavy adds the arm's path length ("reach"). */
-class BenchForward : public ForwardModel {
+class BenchForward : public ForwardModel, public ReachSource {
  public:
   BenchForward(std::size_t pair, Api api, Kernel kernel)
       : ForwardModel(pairName(pair)), api_(api), kernel_(kernel), names_(subscriptionNames(pair)) {
@@ -278,7 +294,7 @@ class BenchForward : public ForwardModel {
   }
 
   /** Path length of the last heavy prediction (checked against the floor). */
-  double lastReach() const { return reach_; }
+  double lastReach() const override { return reach_; }
 
  protected:
   State::KPtr execute(const Signals::KPtr& signals) override {
@@ -337,26 +353,138 @@ struct BenchConfidence {
   }
 };
 
+#ifdef HAMMER_BENCH_HAVE_TYPED
+/** The same pair on typed handles: the Core binds the angles, the model writes in place. */
+class BenchTyped : public TypedPair, public ReachSource {
+ public:
+  BenchTyped(std::size_t pair, Kernel kernel, const StringVector& dependencies)
+      : TypedPair(pairName(pair), dependencies), kernel_(kernel) {
+    const std::array<std::uint8_t, kSubscribed> aspects = aspectsOf(pair);
+    for (std::size_t k = 0; k < kSubscribed; ++k) {
+      angles_[k] = subscribe<double>(angleName(aspects[k]));
+      commands_[k] = command<JointCommand>(angleName(aspects[k]));
+    }
+  }
+  double lastReach() const override { return reach_; }
+
+ protected:
+  void inverse(const StateView& current, const StateView* target, const DependencyView& dependencies,
+               const CommandBuffer& out) override {
+    const bool weighted = dependencies.size() != 0;
+    double weight = 1.0;
+    if (weighted) {
+      double sum = 0.0;
+      for (std::size_t d = 0; d < dependencies.size(); ++d) sum += dependencies[d];
+      weight = dependencyWeight(sum);
+    }
+    for (std::size_t k = 0; k < kSubscribed; ++k) {
+      const double c = current[angles_[k]];
+      const double difference = (*target)[angles_[k]] - c;
+      out[commands_[k]] = JointCommand{c, weighted ? difference * weight : difference};
+    }
+  }
+  void forward(const StateView&, const CommandBuffer& in, const StateBuffer& next) override {
+    double from[kSubscribed];
+    double to[kSubscribed];
+    for (std::size_t k = 0; k < kSubscribed; ++k) {
+      const JointCommand& command = in[commands_[k]];
+      from[k] = command.position;
+      to[k] = command.position + kGain * command.velocity;
+      next[angles_[k]] = to[k];
+    }
+    if (kernel_ == Kernel::Heavy) reach_ = armPathLength(from, to);
+  }
+  double confidence(const StateView& actual, const StateView& predicted) override {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < kSubscribed; ++k) sum += angleScore(actual[angles_[k]], predicted[angles_[k]]);
+    return sum;
+  }
+
+ private:
+  Kernel kernel_;
+  std::array<Aspect<double>, kSubscribed> angles_;
+  std::array<Command<JointCommand>, kSubscribed> commands_;
+  double reach_ = 0.0;
+};
+#endif
+
+/**
+ * The tiny pair as README.md writes one: SimpleInverseModel::make and
+ * SimpleForwardModel::make on lambdas, string names, a new Signals and State
+ * per call, a confidence lambda on strings.
+ */
+inline void registerReadmePair(Core& core, std::size_t pair, const StringVector& dependencies) {
+  const StringVector names = subscriptionNames(pair);
+  auto inverse = SimpleInverseModel::make(
+      pairName(pair), names, dependencies,
+      [names](const State::KPtr& current, const State::KPtr& target, const ConfidenceMap& confidences) {
+        const bool weighted = !confidences.empty();
+        double weight = 1.0;
+        if (weighted) {
+          double sum = 0.0;
+          for (const auto& entry : confidences) sum += entry.second;
+          weight = dependencyWeight(sum);
+        }
+        Signals::Ptr signals = Signals::make();
+        for (const std::string& name : names) {
+          const double c = current->get<double>(name);
+          const double difference = target->get<double>(name) - c;
+          signals->put<JointCommand>(name, JointCommand{c, weighted ? difference * weight : difference});
+        }
+        return Signals::KPtr(signals);
+      });
+  auto forward = SimpleForwardModel::make(pairName(pair), [names](const Signals::KPtr& signals) {
+    State::Ptr prediction = State::make();
+    for (const std::string& name : names) {
+      const JointCommand& command = signals->get<JointCommand>(name);
+      prediction->put<double>(name, command.position + kGain * command.velocity);
+    }
+    return State::KPtr(prediction);
+  });
+  PairOptions options;
+  options.confidence = [names](const std::string&, const State& actual, const State& predicted) {
+    double sum = 0.0;
+    for (const std::string& name : names) sum += angleScore(actual.get<double>(name), predicted.get<double>(name));
+    return sum;
+  };
+  core.registerPair(inverse, forward, options);
+}
+
 /** Pairs of a workload: n low-level pairs, plus n/10 high-level ones if hierarchical. */
 inline std::size_t pairCount(std::size_t n, bool hierarchy) { return hierarchy ? n + n / kFanIn : n; }
 
-/** Registers the workload's pairs; returns the forward models (index = pair). */
-inline std::vector<boost::shared_ptr<BenchForward>> registerWorkload(Core& core, std::size_t n,
-                                                                    Kernel kernel, bool hierarchy,
-                                                                    Api api) {
-  std::vector<boost::shared_ptr<BenchForward>> forwards;
+/**
+ * Registers the workload's pairs; returns what reports each pair's last path
+ * length (index = pair; null for Api::Readme, which runs only the tiny kernel).
+ */
+inline std::vector<boost::shared_ptr<const ReachSource>> registerWorkload(Core& core, std::size_t n, Kernel kernel,
+                                                                         bool hierarchy, Api api) {
+  std::vector<boost::shared_ptr<const ReachSource>> reaches;
   for (std::size_t p = 0; p < pairCount(n, hierarchy); ++p) {
     StringVector dependencies;
     if (p >= n)
       for (std::size_t d = 0; d < kFanIn; ++d) dependencies.push_back(pairName((p - n) * kFanIn + d));
+    if (api == Api::Readme) {
+      registerReadmePair(core, p, dependencies);
+      reaches.push_back(nullptr);
+      continue;
+    }
+#ifdef HAMMER_BENCH_HAVE_TYPED
+    if (api == Api::Typed) {
+      auto typed = boost::make_shared<BenchTyped>(p, kernel, dependencies);
+      core.registerPair(typed);
+      reaches.push_back(typed);
+      continue;
+    }
+#endif
     auto inverse = boost::make_shared<BenchInverse>(p, api, dependencies);
     auto forward = boost::make_shared<BenchForward>(p, api, kernel);
     PairOptions options;
     options.confidence = BenchConfidence{subscriptionKeys(p), subscriptionNames(p), api};
     core.registerPair(inverse, forward, options);
-    forwards.push_back(forward);
+    reaches.push_back(forward);
   }
-  return forwards;
+  return reaches;
 }
 
 // ---------------------------------------------------------------- floor

@@ -1,16 +1,26 @@
 #include <hammer/aspect_key.hpp>
 
+#include <atomic>
 #include <cstddef>
 #include <deque>
+#include <functional>
+#include <memory>
 #include <mutex>
 #include <shared_mutex>
-#include <unordered_map>
+#include <vector>
 
 namespace HAMMER {
 namespace {
 
 // Process-wide, append-only table of aspect names. Names live in a deque so
 // that references handed out stay valid while the table grows.
+//
+// Looking a name up takes no lock: the names are also entered in an
+// open-addressing hash table whose slots are atomic pointers to immutable
+// entries, published with release stores. A reader sees an entry or an
+// empty slot, never half an entry; on an empty slot it takes the lock and
+// looks again. Tables replaced when the table grows are kept (they are few:
+// the size doubles), since a reader may still be probing one.
 class AspectRegistry {
  public:
   static AspectRegistry& instance() {
@@ -19,24 +29,20 @@ class AspectRegistry {
   }
 
   std::pair<std::uint32_t, const std::string*> intern(const std::string& name) {
-    {
-      std::shared_lock<std::shared_mutex> lock(mutex_);
-      auto it = ids_.find(name);
-      if (it != ids_.end()) return {it->second, &names_[it->second]};
-    }
+    const std::size_t hash = std::hash<std::string>()(name);
+    if (const Entry* entry = lookup(name, hash)) return {entry->id, &entry->name};
     std::unique_lock<std::shared_mutex> lock(mutex_);
-    auto it = ids_.find(name);
-    if (it != ids_.end()) return {it->second, &names_[it->second]};
+    if (const Entry* entry = lookup(name, hash)) return {entry->id, &entry->name};
     const auto id = static_cast<std::uint32_t>(names_.size());
     names_.push_back(name);
-    ids_.emplace(name, id);
-    return {id, &names_.back()};
+    entries_.push_back(Entry{name, id, hash});
+    insert(&entries_.back());
+    return {id, &entries_.back().name};
   }
 
   std::uint32_t find(const std::string& name) const {
-    std::shared_lock<std::shared_mutex> lock(mutex_);
-    auto it = ids_.find(name);
-    return it == ids_.end() ? detail::kNoAspect : it->second;
+    const Entry* entry = lookup(name, std::hash<std::string>()(name));
+    return entry == nullptr ? detail::kNoAspect : entry->id;
   }
 
   const std::string& name(std::uint32_t id) const {
@@ -50,9 +56,56 @@ class AspectRegistry {
   }
 
  private:
+  struct Entry {
+    std::string name;
+    std::uint32_t id;
+    std::size_t hash;
+  };
+  struct Table {
+    explicit Table(std::size_t size) : mask(size - 1), slots(new std::atomic<const Entry*>[size]) {
+      for (std::size_t i = 0; i < size; ++i) slots[i].store(nullptr, std::memory_order_relaxed);
+    }
+    std::size_t mask;
+    std::unique_ptr<std::atomic<const Entry*>[]> slots;
+  };
+
+  AspectRegistry() {
+    tables_.emplace_back(new Table(64));
+    table_.store(tables_.back().get());
+  }
+
+  const Entry* lookup(const std::string& name, std::size_t hash) const {
+    const Table* table = table_.load(std::memory_order_acquire);
+    for (std::size_t i = hash & table->mask;; i = (i + 1) & table->mask) {
+      const Entry* entry = table->slots[i].load(std::memory_order_acquire);
+      if (entry == nullptr) return nullptr;
+      if (entry->hash == hash && entry->name == name) return entry;
+    }
+  }
+
+  // Under the unique lock. The table is kept at most half full.
+  void insert(const Entry* entry) {
+    Table* table = tables_.back().get();
+    if (2 * entries_.size() > table->mask + 1) {
+      tables_.emplace_back(new Table(2 * (table->mask + 1)));
+      Table* bigger = tables_.back().get();
+      for (const Entry& held : entries_) place(*bigger, &held);
+      table_.store(bigger, std::memory_order_release);
+      return;
+    }
+    place(*table, entry);
+  }
+  static void place(Table& table, const Entry* entry) {
+    std::size_t i = entry->hash & table.mask;
+    while (table.slots[i].load(std::memory_order_relaxed) != nullptr) i = (i + 1) & table.mask;
+    table.slots[i].store(entry, std::memory_order_release);
+  }
+
   mutable std::shared_mutex mutex_;
   std::deque<std::string> names_;
-  std::unordered_map<std::string, std::uint32_t> ids_;
+  std::deque<Entry> entries_;  // a deque: entries never move
+  std::vector<std::unique_ptr<Table>> tables_;
+  std::atomic<const Table*> table_{nullptr};
 };
 
 }  // namespace

@@ -9,6 +9,9 @@ namespace HAMMER {
 namespace detail {
 
 namespace {
+// Below this many aspects a lookup by name compares names directly.
+constexpr std::size_t kLinearLookupLimit = 8;
+
 // Ids a thread takes from the process-wide counter at a time: one shared
 // atomic operation per this many new layouts instead of one per layout, so
 // that threads building dictionaries do not bounce a cache line.
@@ -94,7 +97,56 @@ Dictionary& Dictionary::operator=(Dictionary&& other) noexcept {
 
 Dictionary::~Dictionary() = default;
 
-std::uint32_t Dictionary::idOf(const std::string& name) const { return resolveAspect(name, false).first; }
+namespace {
+// Equality of two aspect names, short ones compared inline (a call to
+// memcmp costs more than comparing the dozen bytes of a typical name), from
+// the last character: names of one family ("angle3", "angle7") share a
+// prefix and differ at the end, so a mismatch is usually found at once.
+inline bool sameName(const std::string& a, const std::string& b) {
+  const std::size_t size = a.size();
+  if (size != b.size()) return false;
+  if (size > 16) return a == b;
+  const char* x = a.data();
+  const char* y = b.data();
+  for (std::size_t i = size; i > 0; --i)
+    if (x[i - 1] != y[i - 1]) return false;
+  return true;
+}
+}  // namespace
+
+// A get() by name on a small dictionary (a pair's view, a prediction)
+// compares the name with the few names held: no hash, no shared state.
+std::uint32_t Dictionary::idOf(const std::string& name) const {
+  if (size() <= kLinearLookupLimit) {
+    const std::vector<Slot>& slots = storage();
+    if (base_ == nullptr) {
+      for (const Slot& slot : slots)
+        if (sameName(*slot.name, name)) return slot.id;
+    } else {
+      for (std::int32_t pos : visible_) {
+        const Slot& slot = slots[static_cast<std::size_t>(pos)];
+        if (sameName(*slot.name, name)) return slot.id;
+      }
+    }
+    return kNoAspect;
+  }
+  return resolveAspect(name, false).first;
+}
+
+// A put() by name: a recycled dictionary is usually refilled with the names
+// it held before, in the same order (a model's prediction, step after step),
+// so the name its next slot held is tried first; then the names held now;
+// then the process-wide registry (through the per-thread address cache).
+std::pair<std::uint32_t, const std::string*> Dictionary::resolveForPut(const std::string& name) const {
+  if (base_ == nullptr) {
+    const std::size_t next = slots_.size();
+    if (next < hints_.size() && sameName(*hints_[next].second, name)) return hints_[next];
+    if (next <= kLinearLookupLimit)
+      for (const Slot& slot : slots_)
+        if (sameName(*slot.name, name)) return {slot.id, slot.name};
+  }
+  return resolveAspect(name, true);
+}
 
 StringVector Dictionary::names() const {
   StringVector result;
@@ -188,6 +240,12 @@ void Dictionary::recycle() noexcept {
   visible_.clear();
   viewIds_.clear();
   pin_.reset();
+  hints_.clear();
+  try {
+    for (const Slot& slot : slots_) hints_.emplace_back(slot.id, slot.name);
+  } catch (...) {
+    hints_.clear();  // only a hint: without it, names go through the registry
+  }
   forgetSlots();
   layout_ = nextLayoutId();
   boundLayout_ = 0;

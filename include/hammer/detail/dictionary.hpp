@@ -151,7 +151,7 @@ class Dictionary {
   template <class T>
   void put(const std::string& name, const T& value) {
     typedef typename std::decay<T>::type V;
-    const std::pair<std::uint32_t, const std::string*> aspect = resolveAspect(name, true);
+    const std::pair<std::uint32_t, const std::string*> aspect = resolveForPut(name);
     const std::int32_t pos = base_ == nullptr ? position(aspect.first) : -1;
     Slot& slot = pos >= 0 ? slots_[static_cast<std::size_t>(pos)] : slotFor(aspect.first, aspect.second);
     storeIn<V>(slot, value);
@@ -301,6 +301,7 @@ class Dictionary {
 
   const std::vector<Slot>& storage() const { return base_ != nullptr ? base_->slots_ : slots_; }
   std::uint32_t idOf(const std::string& name) const;
+  std::pair<std::uint32_t, const std::string*> resolveForPut(const std::string& name) const;
   Slot& slotFor(const AspectKey& key) { return slotFor(key.id(), &key.name()); }
   Slot& slotFor(std::uint32_t id, const std::string* name);
   void forgetSlots() noexcept;
@@ -342,6 +343,8 @@ class Dictionary {
   std::vector<std::int32_t> visible_;   // for a view: positions in base_->slots_, in order
   std::vector<std::uint32_t> viewIds_;  // for a view: the ids it was bound to
   boost::shared_ptr<const void> pin_;   // for a retained view: keeps the source alive
+  // For a recycled dictionary: the ids and names it held, in order (see resolveForPut).
+  std::vector<std::pair<std::uint32_t, const std::string*>> hints_;
   // Which aspect sits at which position. Renewed whenever that can change
   // (and for every new or assigned dictionary), so an unchanged id means the
   // same dictionary with the same positions.
