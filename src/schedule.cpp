@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <boost/make_shared.hpp>
+#include <cmath>
 
 #include <hammer/aspect_key.hpp>
 #include <hammer/errors.hpp>
@@ -38,6 +39,10 @@ std::size_t Registry::add(PairSpec spec, const StringVector& subscriptions, cons
                           const PairOptions& options) {
   const std::string name = spec.name;
   if (byName_.count(name) != 0) throw RegistrationError(name, "a pair of that name is registered");
+  if (!std::isfinite(options.decay))
+    throw RegistrationError(name, "PairOptions::decay must be finite, not " + std::to_string(options.decay));
+  spec.decay = options.decay;
+  spec.dependencyConfidences = options.dependencyConfidences;
   for (const std::string& aspect : subscriptions) spec.subscriptions.push_back(AspectKey(aspect).id());
   for (const std::string& dependency : dependencies) {
     auto it = byName_.find(dependency);
@@ -134,6 +139,9 @@ Schedule::Schedule(const Registry& registry) : id_(nextScheduleId()) {
         pairs_.push_back(registry.pair(i));
         PairSpec& placed = pairs_.back();
         if (!placed.confidence && !placed.typed) placed.confidence = registry.coreWideConfidence();
+        if (placed.dependencyConfidences == DependencyConfidences::PreviousStep &&
+            !placed.dependencies.empty())
+          readsPrevious_ = true;
       }
       levels_[l].units.push_back(Unit{begin, pairs_.size()});
       levels_[l].pairs += members.size();

@@ -237,6 +237,31 @@ TEST_P(CoreAllocations, ExclusionGroupsAndObserversAllocateNothing) {
   EXPECT_EQ(observed, 303u);
 }
 
+// The update rules (decay, dependencies read as of the previous step) and the
+// index snapshot read in an observer keep the step free of allocations.
+TEST_P(CoreAllocations, DecayPreviousStepReadsAndIndexSnapshotAllocateNothing) {
+  Core::Ptr core = makeCore();
+  StringVector names;
+  for (std::size_t p = 0; p < 12; ++p) {
+    const std::string name = "decayed" + std::to_string(p);
+    PairOptions options;
+    options.decay = 0.9;
+    core->registerPair(boost::make_shared<RecyclingInverse>(name, subscriptionsOf(p)),
+                       boost::make_shared<RecyclingForward>(name, subscriptionsOf(p)), options);
+    names.push_back(name);
+  }
+  PairOptions previous;
+  previous.dependencyConfidences = DependencyConfidences::PreviousStep;
+  core->registerPair(boost::make_shared<RecyclingInverse>("top", subscriptionsOf(0), names),
+                     boost::make_shared<RecyclingForward>("top", subscriptionsOf(0)), previous);
+  std::vector<double> snapshot;
+  Core* raw = core.get();
+  core->addStepObserver([&snapshot, raw](const StepInfo&) { raw->confidences(snapshot); });
+  const std::vector<State::KPtr> states = makeStates(16, 0.0);
+  EXPECT_EQ(allocationsOfSteps(*core, states, {}, 3, 300), 0u);
+  EXPECT_EQ(snapshot.size(), 13u);
+}
+
 TEST_P(CoreAllocations, QueuedStepsAllocateNothing) {
   Core::Ptr core = makeCore();
   registerPairs(*core, 32, false);
