@@ -40,3 +40,8 @@ target_include_directories(hammer_skeleton PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hammer_skeleton PUBLIC hammer PRIVATE $<BUILD_INTERFACE:hammer_build_flags>)
 
+
+# Learned gesture pairs (hammer::learned), on top of the skeleton library.
+add_subdirectory(learned)
+# Text formatting shared by the tools' reports and the examples' plots (internal).
+add_subdirectory(util)
