@@ -24,6 +24,7 @@ option(HAMMER_BUILD_EXAMPLES "Build the examples (Macarena, Nao, iCub)" ${HAMMER
 option(HAMMER_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${HAMMER_TOP_LEVEL})
 option(HAMMER_BUILD_TOOLS "Build the evaluation tool (hammer-eval)" ${HAMMER_TOP_LEVEL})
 option(HAMMER_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+option(HAMMER_BUILD_LIVE "Build hammer::live and hammer-live (streams, UDP, one model bank per body)" ON)
 option(HAMMER_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 # The Python module `hammer` (python/): on by default when pybind11 and Python 3 are found.
 include(python/detect.cmake)
@@ -104,4 +105,17 @@ endif()
 # --------------------------------------------------------------------- python
 if(HAMMER_WITH_PYTHON)
   add_subdirectory(python)
+endif()
+
+# ------------------------------------------------------------ ROS 2 bridge
+# hammer_ros2 and hammer-ros2 on Cyclone DDS (ros2/CMakeLists.txt, docs/ros2.md);
+# on by default when Cyclone DDS is found and the live recogniser is built.
+find_package(CycloneDDS 0.10 QUIET)
+set(hammer_ros2_default OFF)
+if(CycloneDDS_FOUND AND HAMMER_BUILD_EXAMPLES AND HAMMER_BUILD_TOOLS)
+  set(hammer_ros2_default ON)
+endif()
+option(HAMMER_WITH_ROS2 "Build the ROS 2 bridge (needs Cyclone DDS; its tests need Fast DDS)" ${hammer_ros2_default})
+if(HAMMER_WITH_ROS2)
+  add_subdirectory(ros2)
 endif()

@@ -7,7 +7,9 @@ target_link_libraries(hammer_hello PRIVATE hammer hammer_build_flags)
 add_library(hammer_macarena STATIC
   macarena/confidence.cpp
   macarena/dance.cpp
+  macarena/imitation.cpp
   macarena/macarena.cpp
+  macarena/recogniser.cpp
   macarena/robot_arm.cpp
   macarena/runner.cpp
   macarena/svg_plot.cpp)
@@ -18,7 +20,8 @@ target_compile_definitions(hammer_macarena PRIVATE
 
 add_library(hammer_macarena_nao STATIC
   macarena/nao/nao_kinematics.cpp
-  macarena/nao/nao_models.cpp)
+  macarena/nao/nao_models.cpp
+  macarena/nao/nao_trajectory.cpp)
 target_link_libraries(hammer_macarena_nao PUBLIC hammer_macarena PRIVATE hammer_build_flags)
 add_executable(hammer_nao_macarena nao_macarena.cpp)
 target_link_libraries(hammer_nao_macarena PRIVATE hammer_macarena_nao hammer_build_flags)
@@ -30,12 +33,12 @@ target_link_libraries(hammer_macarena_human PUBLIC hammer_macarena PRIVATE hamme
 add_executable(hammer_generate_recording macarena/generate_recording.cpp)
 target_link_libraries(hammer_generate_recording PRIVATE hammer_macarena_human hammer_build_flags)
 
-# The iCub: instructions, Interpreter with a simulated arm backend, the shared forward model.
+# The iCub: pose instructions and the forward model the ten pairs share, over hammer::icub.
 add_library(hammer_macarena_icub STATIC
+  macarena/icub/icub_imitation.cpp
   macarena/icub/icub_kinematics.cpp
-  macarena/icub/icub_models.cpp
-  macarena/icub/interpreter.cpp)
-target_link_libraries(hammer_macarena_icub PUBLIC hammer_macarena PRIVATE hammer_build_flags)
+  macarena/icub/icub_models.cpp)
+target_link_libraries(hammer_macarena_icub PUBLIC hammer_macarena hammer_icub PRIVATE hammer_build_flags)
 add_executable(hammer_icub_macarena icub_macarena.cpp)
 target_link_libraries(hammer_icub_macarena PRIVATE hammer_macarena_icub hammer_build_flags)
 install(TARGETS hammer_icub_macarena RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -16,13 +16,17 @@
 //                              |
 //                        macarena_dance   (FSM over (left pose, right pose))
 //
-// Run:  hammer_nao_macarena [recording] [--threads N] [--svg out.svg] [--interval 15]
+// Run:  hammer_nao_macarena [recording] [--threads N] [--svg out.svg] [--interval 0.5]
+//                           [--imitate FILE|-]
+// With --imitate the winning pose of each arm is sent, after each decision,
+// to a NAOqi joint trajectory (CSV: time, LShoulderPitch, ..., RElbowRoll;
+// docs/execution.md).
 // Default recording: examples/data/macarena_synthetic.csv (synthetic).
 //
 // Expected output on the shipped recording (shortened; 96 interval lines in all):
 //
 //     HAMMER Macarena: Nao on .../examples/data/macarena_synthetic.csv
-//       11 pairs in 2 levels, 1 thread(s), decision every 15 frames
+//       11 pairs in 2 levels, 1 thread(s), decision every 0.500 s of frame time
 //
 //       #    frames        time (s)       left       right      | truth left  truth right | correct
 //         0  0-14        0.00-0.47      resting    resting    | resting     resting     | ok ok

@@ -2,7 +2,10 @@
 # Sanitizer builds of the test suite, with clang++:
 #   asan: AddressSanitizer + UndefinedBehaviorSanitizer + LeakSanitizer, the
 #         whole suite (build-asan; ctest without the 'package' label, whose
-#         consumer project cannot link an instrumented static library)
+#         consumer project cannot link an instrumented static library, and
+#         without the 'data' label: the cross-validated evaluation on the
+#         development recordings takes minutes of CPU even in Release, and
+#         its code runs instrumented in the eval and gesture tests)
 #   tsan: ThreadSanitizer, only the tests labelled 'concurrency' (build-tsan);
 #         they run the Core on 1, 2 and 4 threads
 # The Python module is not built here: an instrumented extension needs the
@@ -33,12 +36,15 @@ generator_for() {  # build-dir
 configure() {  # build-dir sanitizers extra-args...
   local dir="$1" sanitizers="$2"
   shift 2
+  # Without the ROS 2 bridge: the DDS libraries are not instrumented, and
+  # the bridge's tests run in the main build.
   # shellcheck disable=SC2046
   cmake -S "$root" -B "$dir" $(generator_for "$dir") -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_COMPILER="$HAMMER_CLANGXX" \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
     -DHAMMER_SANITIZE="$sanitizers" -DHAMMER_WARNINGS_AS_ERRORS=ON \
-    -DHAMMER_BUILD_TESTS=ON -DHAMMER_BUILD_BENCHMARKS=OFF -DHAMMER_BUILD_FUZZERS=OFF -DHAMMER_WITH_PYTHON=OFF "$@" \
+    -DHAMMER_BUILD_TESTS=ON -DHAMMER_BUILD_BENCHMARKS=OFF -DHAMMER_BUILD_FUZZERS=OFF -DHAMMER_WITH_PYTHON=OFF \
+    -DHAMMER_WITH_ROS2=OFF "$@" \
     >"$dir.configure.log" 2>&1 || { cat "$dir.configure.log"; exit 1; }
 }
 
@@ -60,7 +66,7 @@ run_asan() {
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
   export LSAN_OPTIONS="report_objects=1"
   HAMMER_FAULT_STEPS="${HAMMER_ASAN_FAULT_STEPS:-30000}" \
-    ctest --test-dir "$dir" -j"$jobs" --output-on-failure -LE package \
+    ctest --test-dir "$dir" -j"$jobs" --output-on-failure -LE "package|data" \
       --output-log "$dir/ctest-asan.log"
   check_logs "$dir/ctest-asan.log"
 }

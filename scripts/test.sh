@@ -5,17 +5,23 @@
 #
 #   scripts/test.sh              everything
 #   HAMMER_STAGES="unit" scripts/test.sh     only some stages:
-#                                unit sanitize fuzz bench eval
+#                                lint unit sanitize fuzz bench eval
 #   HAMMER_DATA_DIR=<dir>        the real recordings (default ../shared/data)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$root/scripts/deps.sh"
-stages="${HAMMER_STAGES:-sanitize fuzz bench eval unit}"
+stages="${HAMMER_STAGES:-lint sanitize fuzz bench eval unit}"
 has_stage() { [[ " $stages " == *" $1 "* ]]; }
 
-packages=("${HAMMER_BUILD_PACKAGES[@]}")
+packages=("${HAMMER_BUILD_PACKAGES[@]}" "${HAMMER_ROS2_PACKAGES[@]}")
 if has_stage sanitize || has_stage fuzz; then packages+=("${HAMMER_CHECK_PACKAGES[@]}"); fi
+if has_stage lint; then packages+=("${HAMMER_LINT_PACKAGES[@]}"); fi
 hammer_ensure_packages "${packages[@]}"
+
+if has_stage lint; then
+  echo "== lint (clang-format, clang-tidy; any finding fails)"
+  bash "$root/scripts/lint.sh"
+fi
 
 jobs="$(nproc)"
 build="$root/build"
@@ -23,6 +29,7 @@ echo "== build (Release, warnings are errors)"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHAMMER_WARNINGS_AS_ERRORS=ON \
   -DHAMMER_BUILD_TESTS=ON -DHAMMER_BUILD_EXAMPLES=ON -DHAMMER_BUILD_BENCHMARKS=ON -DHAMMER_BUILD_TOOLS=ON \
   -DHAMMER_WITH_PYTHON=ON -DPython3_EXECUTABLE=/usr/bin/python3 \
+  -DHAMMER_WITH_ROS2=ON \
   ${HAMMER_DATA_DIR:+-DHAMMER_DATA_DIR="$HAMMER_DATA_DIR"} >/dev/null
 cmake --build "$build" -j"$jobs"
 

@@ -118,9 +118,9 @@ AspectKey::AspectKey(const std::string& name) {
 
 AspectKey::AspectKey(const char* name) : AspectKey(std::string(name)) {}
 
-AspectKey AspectKey::fromId(std::uint32_t id) { return AspectKey(id, &AspectRegistry::instance().name(id)); }
-
 namespace detail {
+
+AspectKey aspectKey(std::uint32_t id) { return AspectKey(id, &AspectRegistry::instance().name(id)); }
 
 namespace {
 // One thread's memory of which string object named which aspect. Indexed by

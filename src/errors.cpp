@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace HAMMER {
 
@@ -39,6 +40,8 @@ const char* toString(ModelError::Stage stage) {
       return "confidence function";
     case ModelError::Stage::Observer:
       return "step observer";
+    case ModelError::Stage::Attention:
+      return "attention policy";
   }
   return "unknown stage";
 }
@@ -51,8 +54,8 @@ std::string modelMessage(const std::string& pair, std::uint64_t step, ModelError
   if (pair.empty()) {
     out << toString(stage) << " failed at step " << step << ": " << message;
   } else {
-    out << "pair '" << pair << "' failed at step " << step << " in its " << toString(stage)
-        << ": " << message;
+    out << "pair '" << pair << "' failed at step " << step << " in its " << toString(stage) << ": "
+        << message;
   }
   return out.str();
 }
@@ -69,8 +72,8 @@ std::string locationMessage(const std::string& file, std::size_t line, std::size
 
 }  // namespace
 
-ModelError::ModelError(const std::string& pair, std::uint64_t step, Stage stage,
-                       const std::string& message, std::exception_ptr original)
+ModelError::ModelError(const std::string& pair, std::uint64_t step, Stage stage, const std::string& message,
+                       std::exception_ptr original)
     : Error(modelMessage(pair, step, stage, message)),
       pair_(pair),
       step_(step),
@@ -78,10 +81,8 @@ ModelError::ModelError(const std::string& pair, std::uint64_t step, Stage stage,
       message_(message),
       original_(std::move(original)) {}
 
-PredictionError::PredictionError(const std::string& pair, std::uint64_t step,
-                                 const std::string& aspect)
-    : ModelError(pair, step, Stage::Prediction,
-                 "the prediction lacks subscribed aspect '" + aspect + "'"),
+PredictionError::PredictionError(const std::string& pair, std::uint64_t step, const std::string& aspect)
+    : ModelError(pair, step, Stage::Prediction, "the prediction lacks subscribed aspect '" + aspect + "'"),
       aspect_(aspect) {}
 
 namespace {
@@ -92,8 +93,7 @@ std::string nonFiniteMessage(double delta) {
 }
 }  // namespace
 
-NonFiniteConfidenceError::NonFiniteConfidenceError(const std::string& pair, std::uint64_t step,
-                                                   double delta)
+NonFiniteConfidenceError::NonFiniteConfidenceError(const std::string& pair, std::uint64_t step, double delta)
     : ModelError(pair, step, Stage::Confidence, nonFiniteMessage(delta)), delta_(delta) {}
 
 ParseError::ParseError(const std::string& file, std::size_t line, std::size_t column,
@@ -103,5 +103,15 @@ ParseError::ParseError(const std::string& file, std::size_t line, std::size_t co
       line_(line),
       column_(column),
       reason_(message) {}
+
+ExecutionError::ExecutionError(const std::string& pair, const std::string& message,
+                               std::exception_ptr original)
+    : Error("executing the Signals of pair '" + pair + "': " + message),
+      pair_(pair),
+      message_(message),
+      original_(std::move(original)) {}
+
+SourceError::SourceError(const std::string& source, const std::string& message)
+    : Error(source + ": " + message), source_(source), reason_(message) {}
 
 }  // namespace HAMMER

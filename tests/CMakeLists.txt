@@ -33,6 +33,7 @@ hammer_add_test(test_paper_figure3 SOURCES test_paper_figure3.cpp LIBS hammer LA
 hammer_add_test(test_core_allocations SOURCES test_core_allocations.cpp LIBS hammer LABELS core)
 hammer_add_test(test_typed_pair SOURCES test_typed_pair.cpp LIBS hammer LABELS "core;concurrency")
 hammer_add_test(test_fork_join_pool SOURCES test_fork_join_pool.cpp LIBS hammer LABELS "core;concurrency")
+hammer_add_test(test_core_attention SOURCES test_core_attention.cpp LIBS hammer LABELS "core;concurrency")
 
 # -------------------------------------------------------------- skeleton
 hammer_add_test(test_skeleton SOURCES test_skeleton.cpp LIBS hammer_skeleton LABELS skeleton)
@@ -61,6 +62,10 @@ if(TARGET hammer_macarena)
   add_dependencies(test_recording_generator hammer_generate_recording)
   hammer_add_test(test_icub SOURCES test_icub.cpp
     LIBS hammer_macarena_icub LABELS "macarena;concurrency")
+  hammer_add_test(test_icub_library SOURCES test_icub_library.cpp
+    LIBS hammer_icub LABELS macarena)
+  hammer_add_test(test_icub_imitation SOURCES test_icub_imitation.cpp
+    LIBS hammer_macarena_icub hammer_macarena_nao LABELS "macarena;concurrency")
   hammer_add_test(test_icub_macarena SOURCES test_icub_macarena.cpp
     LIBS hammer_macarena_icub LABELS "macarena;concurrency")
   foreach(program IN ITEMS hammer_nao_macarena hammer_icub_macarena)
@@ -105,5 +110,49 @@ add_test(NAME package_consumer
     --build-generator ${CMAKE_GENERATOR}
     --build-options -DCMAKE_PREFIX_PATH=${hammer_stage} -DCMAKE_BUILD_TYPE=Release
     --test-command consumer)
+# The README's example, extracted from README.md and built as written.
+add_test(NAME readme_example
+  COMMAND ${CMAKE_CTEST_COMMAND}
+    --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/readme_example ${PROJECT_BINARY_DIR}/readme-example-build
+    --build-generator ${CMAKE_GENERATOR}
+    --build-options -DCMAKE_PREFIX_PATH=${hammer_stage} -DCMAKE_BUILD_TYPE=Release
+      -DHAMMER_README=${PROJECT_SOURCE_DIR}/README.md
+    --test-command readme_example)
 set_tests_properties(package_install PROPERTIES FIXTURES_SETUP hammer_package LABELS package)
-set_tests_properties(package_consumer PROPERTIES FIXTURES_REQUIRED hammer_package LABELS package)
+set_tests_properties(package_consumer readme_example PROPERTIES FIXTURES_REQUIRED hammer_package LABELS package)
+
+# ------------------------------------------------------------------ live
+if(TARGET hammer_live)
+  hammer_add_test(test_live SOURCES test_live.cpp LIBS hammer_live LABELS "live;concurrency")
+endif()
+if(TARGET hammer-live)
+  hammer_add_test(test_live_macarena SOURCES test_live_macarena.cpp LIBS hammer_live_macarena LABELS "live;macarena")
+  target_compile_definitions(test_live_macarena PRIVATE HAMMER_LIVE="$<TARGET_FILE:hammer-live>")
+  add_dependencies(test_live_macarena hammer-live)
+  # A short soak (6 simulated minutes, 4 people coming and going, under a
+  # second); the full hour is in docs/live.md.
+  if(HAMMER_SANITIZE)
+    # Sanitizers keep freed memory in quarantine, so resident memory says
+    # nothing there: the run checks the lifecycle (and the sanitizer the rest).
+    add_test(NAME live_soak COMMAND hammer_live_soak --minutes 2 --warmup-minutes 1 --max-growth-kib 1000000)
+  else()
+    add_test(NAME live_soak COMMAND hammer_live_soak --minutes 6 --warmup-minutes 2)
+  endif()
+  set_tests_properties(live_soak PROPERTIES LABELS "live;reliability")
+  add_test(NAME live_python_sender
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/live_python_sender.sh $<TARGET_FILE:hammer-live>
+      ${PROJECT_SOURCE_DIR}/tools/live/udp_sender.py ${PROJECT_SOURCE_DIR}/examples/data/macarena_synthetic.csv)
+  set_tests_properties(live_python_sender PROPERTIES LABELS live SKIP_RETURN_CODE 77)
+endif()
+
+# ------------------------------------------------------------ --help
+# Every program prints its usage and exits 0.
+foreach(program IN ITEMS hammer_hello hammer_nao_macarena hammer_icub_macarena hammer_generate_recording
+                         hammer-eval hammer_soak hammer-live hammer_live_soak)
+  if(TARGET ${program})
+    # Both the exit status (0) and the text: the shell fails if either does.
+    add_test(NAME help_${program}
+      COMMAND sh -c "out=$(\"$0\" --help) && printf '%s' \"$out\" | grep -q 'usage: '" $<TARGET_FILE:${program}>)
+    set_tests_properties(help_${program} PROPERTIES LABELS cli)
+  endif()
+endforeach()

@@ -10,6 +10,8 @@
 
 #include <dirent.h>
 #include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -566,16 +568,19 @@ TEST(OpenRecording, PicksTheFormatByContent) {
   {
     std::unique_ptr<SkeletonReader> r = openRecording(kDataDir + "nite_session.csv");
     EXPECT_NE(dynamic_cast<CsvSkeletonReader*>(r.get()), nullptr);
+    EXPECT_EQ(r->format(), RecordingFormat::Csv);
     EXPECT_EQ(readAll(*r).size(), 2u);
   }
   {
     std::unique_ptr<SkeletonReader> r = openRecording(kDataDir + "msrc12_synthetic.csv");
     EXPECT_NE(dynamic_cast<Msrc12Reader*>(r.get()), nullptr);
+    EXPECT_EQ(r->format(), RecordingFormat::Msrc12);
     EXPECT_EQ(readAll(*r).size(), 2u);
   }
   {
     std::unique_ptr<SkeletonReader> r = openRecording(kDataDir + "precog_synthetic.csv");
     EXPECT_NE(dynamic_cast<PrecogReader*>(r.get()), nullptr);
+    EXPECT_EQ(r->format(), RecordingFormat::Precog);
     EXPECT_EQ(readAll(*r).size(), 3u);
   }
 }
@@ -589,6 +594,133 @@ TEST(OpenRecording, UnknownFormatIsAParseError) {
     EXPECT_EQ(e.column(), 1u);
   }
   EXPECT_THROW(openRecording(kDataDir + "missing.csv"), ParseError);
+}
+
+// A stream buffer that hands out at most one byte per read and reports
+// nothing available in advance, like a slow pipe: the readers must not
+// depend on seeking, on the stream's size or on getting whole buffers.
+class TrickleBuf : public std::streambuf {
+ public:
+  explicit TrickleBuf(std::string text) : text_(std::move(text)) {}
+
+ protected:
+  int_type underflow() override {
+    if (pos_ >= text_.size()) return traits_type::eof();
+    c_ = text_[pos_++];
+    setg(&c_, &c_, &c_ + 1);
+    return traits_type::to_int_type(c_);
+  }
+
+ private:
+  std::string text_;
+  std::size_t pos_ = 0;
+  char c_ = 0;
+};
+
+TEST(OpenRecording, SniffsAStreamWithoutRereadingIt) {
+  std::ifstream file(kDataDir + "nite_session.csv", std::ios::binary);
+  std::stringstream whole;
+  whole << file.rdbuf();
+  TrickleBuf buffer(whole.str());
+  std::istream in(&buffer);
+  std::unique_ptr<SkeletonReader> r = openRecording(in, "trickle");
+  auto* csv = dynamic_cast<CsvSkeletonReader*>(r.get());
+  ASSERT_NE(csv, nullptr);
+  EXPECT_EQ(csv->comments().size(), 2u);  // the comments sniffed past are still there
+  CsvSkeletonReader reference(kDataDir + "nite_session.csv");
+  const std::vector<Skeleton> expected = readAll(reference);
+  const std::vector<Skeleton> got = readAll(*r);
+  ASSERT_EQ(got.size(), expected.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].time, expected[i].time);
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      EXPECT_EQ(got[i].joints[j].tracked, expected[i].joints[j].tracked);
+      EXPECT_EQ(got[i].joints[j].position, expected[i].joints[j].position);
+    }
+  }
+  EXPECT_EQ(r->path(), "trickle");
+}
+
+TEST(OpenRecording, PipeGivesUpEachLineAsItArrives) {
+  // The writer keeps the pipe open: a reader that waited for a full buffer
+  // or for the end would block here for ever.
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const std::string head = "time,body,head_x,head_y,head_z\n0.0,3,0.1,0.2,0.3\n";
+  ASSERT_EQ(::write(fds[1], head.data(), head.size()), static_cast<ssize_t>(head.size()));
+  std::unique_ptr<SkeletonReader> r = openRecording("/dev/fd/" + std::to_string(fds[0]));
+  Skeleton f;
+  ASSERT_TRUE(r->next(f));
+  EXPECT_EQ(f.body, 3);
+  const std::string more = "0.5,4,1,2,3\n";
+  ASSERT_EQ(::write(fds[1], more.data(), more.size()), static_cast<ssize_t>(more.size()));
+  ASSERT_TRUE(r->next(f));
+  EXPECT_EQ(f.body, 4);
+  EXPECT_DOUBLE_EQ(f.time, 0.5);
+  ::close(fds[1]);
+  EXPECT_FALSE(r->next(f));
+  ::close(fds[0]);
+}
+
+TEST(CsvSkeletonReader, BodyColumnIsOptionalAndLetsBodiesInterleave) {
+  std::istringstream in(
+      "head_x,head_y,head_z,body,time\n"
+      "0,1,2,7,1.0\n"
+      "0,1,2,-2,0.5\n"  // another body, earlier: allowed with a body column
+      "0,1,2,7,1.5\n");
+  CsvSkeletonReader reader(in, "bodies");
+  EXPECT_TRUE(reader.hasBodyColumn());
+  EXPECT_TRUE(reader.extraColumns().empty());
+  const std::vector<Skeleton> frames = readAll(reader);
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(frames[0].body, 7);
+  EXPECT_EQ(frames[1].body, -2);
+  EXPECT_DOUBLE_EQ(frames[1].time, 0.5);
+
+  std::istringstream old("time,head_x,head_y,head_z\n0,0,1,2\n");
+  CsvSkeletonReader oldReader(old, "old");
+  EXPECT_FALSE(oldReader.hasBodyColumn());
+  const std::vector<Skeleton> oldFrames = readAll(oldReader);
+  ASSERT_EQ(oldFrames.size(), 1u);
+  EXPECT_EQ(oldFrames[0].body, 0);
+
+  const char* bad[] = {
+      "time,body,head_x,head_y,head_z\n0,x,1,2,3\n", "time,body,head_x,head_y,head_z\n0,,1,2,3\n",
+      "time,body,head_x,head_y,head_z\n0,1.5,1,2,3\n", "time,body,body,head_x,head_y,head_z\n"};
+  for (const char* text : bad) {
+    std::istringstream b(text);
+    try {
+      CsvSkeletonReader r(b, "bad");
+      readAll(r);
+      ADD_FAILURE() << text;
+    } catch (const ParseError& e) {
+      EXPECT_GE(e.column(), 3u) << text;
+    }
+  }
+}
+
+TEST(CsvSkeletonReader, GoesOnAfterAMalformedRow) {
+  std::istringstream in(
+      "time,head_x,head_y,head_z\n"
+      "0.0,0,1,2\n"
+      "0.1,0,oops,2\n"
+      "0.2,0,1,2\n"
+      "0.3,0,1\n"
+      "0.4,0,1,2\n");
+  CsvSkeletonReader reader(in, "stream");
+  std::vector<double> times;
+  std::vector<std::size_t> badLines;
+  Skeleton f;
+  for (;;) {
+    try {
+      if (!reader.next(f)) break;
+      times.push_back(f.time);
+    } catch (const ParseError& e) {
+      badLines.push_back(e.line());
+    }
+  }
+  EXPECT_EQ(times, (std::vector<double>{0.0, 0.2, 0.4}));
+  EXPECT_EQ(badLines, (std::vector<std::size_t>{3, 5}));
 }
 
 // ------------------------------------------------------------------ real data sets

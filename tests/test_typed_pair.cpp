@@ -144,6 +144,52 @@ TEST_P(TypedPairs, DependOnOtherPairsAndKeepTheirOwnConfidence) {
                RegistrationError);  // duplicate
 }
 
+// Attention, blocking lanes and published outputs apply to typed pairs as to
+// any pair: a skipped typed pair keeps its confidence and its pending
+// prediction, a blocking one runs on its lane with the same result, and its
+// outputs carry its status with no shared objects.
+TEST_P(TypedPairs, TakePartInAttentionLanesAndPublishedOutputs) {
+  const std::size_t steps = 12;
+  std::vector<TinyPairSpec> specs{tinySpec(0), tinySpec(1)};
+  CoreOptions options;
+  options.threads = GetParam();
+  options.inlineThreshold = std::chrono::nanoseconds(0);
+  options.publishOutputs = true;
+  Core::Ptr core = Core::make(options);
+  PairOptions blocking;
+  blocking.blocking = true;
+  core->registerPair(boost::make_shared<TypedTiny>(specs[0]), blocking);
+  PairOptions attended;
+  attended.resources = {ResourceClaim{"arm", 1.0}};
+  core->registerPair(boost::make_shared<TypedTiny>(specs[1]), attended);
+  for (std::size_t t = 0; t < steps; ++t) core->step(makeState(t));
+  const std::vector<double> reference = tinyReference(specs, steps);
+  EXPECT_EQ(core->confidence("pair0"), reference[0]);  // on its lane, bit for bit
+  EXPECT_EQ(core->confidence("pair1"), reference[1]);
+  std::vector<PairOutput> outputs = core->outputs();
+  ASSERT_EQ(outputs.size(), 2u);
+  for (const PairOutput& output : outputs) {
+    EXPECT_EQ(output.status, PairStatus::Ran);
+    EXPECT_FALSE(output.signals);
+    EXPECT_FALSE(output.prediction);
+  }
+
+  // With no resource granted, pair1 is skipped: its confidence stays put,
+  // and the prediction it made before being skipped is judged when it runs again.
+  struct GrantNone : AttentionPolicy {
+    void grant(const std::string&, const AttentionRequest*, std::size_t, bool*) const override {}
+  };
+  core->setAttention(boost::make_shared<GrantNone>());
+  const double kept = core->confidence("pair1");
+  for (std::size_t t = steps; t < steps + 3; ++t) core->step(makeState(t));
+  EXPECT_EQ(core->confidence("pair1"), kept);
+  EXPECT_EQ(core->outputs()[1].status, PairStatus::Skipped);
+  EXPECT_EQ(core->outputs()[0].status, PairStatus::Ran);
+  core->setAttention(AttentionPolicy::Ptr());
+  core->step(makeState(steps + 3));
+  EXPECT_NE(core->confidence("pair1"), kept);
+}
+
 TEST(TypedPair, DeclaringAnAspectTwiceIsARegistrationError) {
   TinyPairSpec spec{"twice", {"a0", "a0"}, 0.0};
   EXPECT_THROW(TypedTiny{spec}, RegistrationError);

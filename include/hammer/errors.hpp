@@ -14,6 +14,8 @@
  *           PredictionError        a prediction lacks a subscribed aspect
  *           NonFiniteConfidenceError
  *         ParseError               malformed recording or label file
+ *         ExecutionError           a body could not carry out a pair's Signals
+ *         SourceError              a live source cannot go on (socket, stream)
  *
  * Every error carries its context as fields as well as in what(), so that
  * programs can react to it without parsing messages.
@@ -71,8 +73,7 @@ class MissingAspectError : public AspectError {
 class AspectTypeError : public AspectError {
  public:
   /** Types are given demangled, e.g. "double" and "std::vector<int>". */
-  AspectTypeError(const std::string& aspect, const std::string& storedType,
-                  const std::string& requestedType);
+  AspectTypeError(const std::string& aspect, const std::string& storedType, const std::string& requestedType);
   const std::string& storedType() const { return storedType_; }
   const std::string& requestedType() const { return requestedType_; }
 
@@ -85,12 +86,12 @@ class AspectTypeError : public AspectError {
 class ModelError : public Error {
  public:
   /** Where in the step the failure happened. */
-  enum class Stage { Input, Inverse, Forward, Prediction, Confidence, Observer };
+  enum class Stage { Input, Inverse, Forward, Prediction, Confidence, Observer, Attention };
 
   ModelError(const std::string& pair, std::uint64_t step, Stage stage, const std::string& message,
              std::exception_ptr original = std::exception_ptr());
 
-  /** Name of the failing pair (empty for an observer). */
+  /** Name of the failing pair (empty for an observer or an attention policy). */
   const std::string& pair() const { return pair_; }
   /** Index of the step (the number of update() calls before the one that queued it). */
   std::uint64_t step() const { return step_; }
@@ -137,8 +138,7 @@ class NonFiniteConfidenceError : public ModelError {
 /** Malformed input file: names file, line and column (both 1-based; 0 when unknown). */
 class ParseError : public Error {
  public:
-  ParseError(const std::string& file, std::size_t line, std::size_t column,
-             const std::string& message);
+  ParseError(const std::string& file, std::size_t line, std::size_t column, const std::string& message);
   const std::string& file() const { return file_; }
   std::size_t line() const { return line_; }
   std::size_t column() const { return column_; }
@@ -149,6 +149,41 @@ class ParseError : public Error {
   std::string file_;
   std::size_t line_;
   std::size_t column_;
+  std::string reason_;
+};
+
+/** A body (body.hpp) refused or failed to carry out the Signals of a pair. */
+class ExecutionError : public Error {
+ public:
+  ExecutionError(const std::string& pair, const std::string& message,
+                 std::exception_ptr original = std::exception_ptr());
+  /** Name of the pair whose Signals were executed. */
+  const std::string& pair() const { return pair_; }
+  /** The message of the original exception. */
+  const std::string& message() const { return message_; }
+  /** The exception the body threw, if any. */
+  const std::exception_ptr& original() const { return original_; }
+
+ private:
+  std::string pair_;
+  std::string message_;
+  std::exception_ptr original_;
+};
+
+/**
+ * A live source (a socket, a stream) cannot go on: an address that cannot
+ * be bound, a read that fails. Malformed data is a ParseError instead.
+ */
+class SourceError : public Error {
+ public:
+  SourceError(const std::string& source, const std::string& message);
+  /** The source's name, e.g. "udp://127.0.0.1:7000". */
+  const std::string& source() const { return source_; }
+  /** The message without the source prefix. */
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string source_;
   std::string reason_;
 };
 

@@ -5,6 +5,8 @@
  */
 
 #include <hammer/aspect_key.hpp>
+#include <hammer/attention.hpp>
+#include <hammer/body.hpp>
 #include <hammer/child_reset.hpp>
 #include <hammer/confidence.hpp>
 #include <hammer/core.hpp>
@@ -12,5 +14,6 @@
 #include <hammer/forward_model.hpp>
 #include <hammer/inverse_model.hpp>
 #include <hammer/state.hpp>
+#include <hammer/string_vector.hpp>
 #include <hammer/typed_pair.hpp>
 #include <hammer/version.hpp>

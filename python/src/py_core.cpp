@@ -274,7 +274,8 @@ void defineCore(py::module_& m) {
       "execute().")
       .def_static("attach", &ChildReset::attach, "core"_a, "children"_a, Release(),
                   "Adds to core the step observer that resets children; returns the ChildReset.")
-      .def("request", &ChildReset::request, "Asks for a reset of the children at the end of the current step.")
+      .def("request", &ChildReset::request,
+           "Asks for a reset of the children at the end of the current step.")
       .def("resets", &ChildReset::resets, "Resets done so far.")
       .def("children", &ChildReset::children, "The pairs it resets.");
 

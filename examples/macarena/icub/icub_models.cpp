@@ -5,6 +5,8 @@
 #include <hammer/errors.hpp>
 #include <hammer/skeleton/angles.hpp>
 
+#include "macarena/icub/icub_imitation.hpp"
+
 namespace HAMMER {
 namespace macarena {
 namespace icub {
@@ -14,7 +16,7 @@ const char* exclusionGroup(Arm arm) { return arm == Arm::Left ? "icub.left_arm" 
 namespace {
 PositionInstruction poseInstruction(Arm arm, Pose pose, double duration) {
   PositionInstruction instruction;
-  instruction.arm = arm;
+  instruction.arm = part(arm);
   instruction.targets = poseJoints(arm, pose);
   instruction.duration = duration;
   return instruction;
@@ -29,8 +31,8 @@ IcubForwardModel::IcubForwardModel(const Interpreter::Ptr& interpreter, const Ic
     : ForwardModel("icub_arms"),
       interpreter_(interpreter),
       options_(options),
-      position_(kPositionInstruction),
-      velocity_(kVelocityInstruction) {
+      position_(HAMMER::robots::icub::kPositionInstruction),
+      velocity_(HAMMER::robots::icub::kVelocityInstruction) {
   if (!interpreter_) throw UsageError("IcubForwardModel: null interpreter");
 }
 
@@ -45,9 +47,11 @@ State::KPtr IcubForwardModel::execute(const Signals::KPtr& signals) {
   const auto* velocity = signals->find<VelocityInstruction>(velocity_);
   if ((position == nullptr) == (velocity == nullptr)) {
     throw UsageError(std::string("IcubForwardModel: Signals must hold exactly one of ") +
-                     kPositionInstruction + " and " + kVelocityInstruction);
+                     HAMMER::robots::icub::kPositionInstruction + " and " +
+                     HAMMER::robots::icub::kVelocityInstruction);
   }
-  const Arm arm = position != nullptr ? position->arm : velocity->arm;
+  const Part moved = position != nullptr ? position->arm : velocity->arm;
+  const Arm arm = armOf(moved);
   if (position != nullptr) {
     interpreter_->execute(*position);
   } else {
@@ -56,11 +60,14 @@ State::KPtr IcubForwardModel::execute(const Signals::KPtr& signals) {
   // The motion always runs to its end before the encoders are read: the
   // prediction is where the instruction takes the arm, whichever pair of the
   // arm ran before.
-  if (!interpreter_->waitMotionDone(arm, options_.settleTimeout)) {
+  const bool fixed = interpreter_->options().settle == HAMMER::robots::icub::SettleMode::FixedWait;
+  const bool settled =
+      fixed ? interpreter_->settle(moved) : interpreter_->waitMotionDone(moved, options_.settleTimeout);
+  if (!settled) {
     throw Error(std::string("iCub ") + armName(arm) + " arm did not settle within " +
-                std::to_string(options_.settleTimeout) + " s");
+                std::to_string(fixed ? interpreter_->options().fixedWait : options_.settleTimeout) + " s");
   }
-  const EncoderReading reading = interpreter_->encoders(arm);
+  const EncoderReading reading = interpreter_->encoders(moved);
   const std::array<double, 3> angles = armAnglesAt(arm, reading.positions);
   const StringVector& names = armAspects(arm);
   const State::Ptr prediction = State::make();
@@ -68,7 +75,12 @@ State::KPtr IcubForwardModel::execute(const Signals::KPtr& signals) {
   return prediction;
 }
 
-IcubRobot::IcubRobot(const IcubRobotOptions& options) : IcubRobot(Interpreter::simulated(), options) {}
+Interpreter::Ptr restingInterpreter(const HAMMER::robots::icub::InterpreterOptions& options) {
+  return Interpreter::simulated(poseJoints(Arm::Left, Pose::Resting), poseJoints(Arm::Right, Pose::Resting),
+                                options);
+}
+
+IcubRobot::IcubRobot(const IcubRobotOptions& options) : IcubRobot(restingInterpreter(), options) {}
 
 IcubRobot::IcubRobot(const Interpreter::Ptr& interpreter, const IcubRobotOptions& options)
     : interpreter_(interpreter),
@@ -79,11 +91,16 @@ void IcubRobot::registerPosePairs(Core& core) {
   for (Arm arm : kArms) {
     PairOptions pairOptions;
     pairOptions.exclusionGroup = exclusionGroup(arm);
+    pairOptions.resources = {exclusionGroup(arm)};
     for (Pose pose : kPoses) {
       core.registerPair(boost::make_shared<IcubPoseInverseModel>(arm, pose, options_.moveDuration), forward_,
                         pairOptions);
     }
   }
+}
+
+std::unique_ptr<ImitationBody> IcubRobot::imitationBody(std::ostream& out) {
+  return std::unique_ptr<ImitationBody>(new IcubImitationBody(restingInterpreter(options_.bodySettle), &out));
 }
 
 }  // namespace icub

@@ -22,7 +22,9 @@
  * Mutual exclusion is declared, not coded: the five pairs of an arm share
  * the exclusion group "icub.left_arm" (or "icub.right_arm"), so the Core
  * runs them one after the other while the other arm's five run
- * concurrently. The models hold no lock.
+ * concurrently. The models hold no lock. Each pair also claims its arm as a
+ * resource of the same name, so that attention (Core::setAttention) can
+ * give an arm to its most likely poses only.
  */
 
 #include <string>
@@ -32,7 +34,9 @@
 #include <hammer/forward_model.hpp>
 #include <hammer/inverse_model.hpp>
 
-#include "macarena/icub/interpreter.hpp"
+#include <hammer/icub/interpreter.hpp>
+
+#include "macarena/icub/icub_kinematics.hpp"
 #include "macarena/macarena.hpp"
 #include "macarena/robot_arm.hpp"
 #include "macarena/runner.hpp"
@@ -40,6 +44,11 @@
 namespace HAMMER {
 namespace macarena {
 namespace icub {
+
+using HAMMER::robots::icub::EncoderReading;
+using HAMMER::robots::icub::Interpreter;
+using HAMMER::robots::icub::PositionInstruction;
+using HAMMER::robots::icub::VelocityInstruction;
 
 /** The exclusion group of the pairs that move @p arm: "icub.left_arm" or "icub.right_arm". */
 const char* exclusionGroup(Arm arm);
@@ -62,7 +71,11 @@ class IcubPoseInverseModel : public PoseInverseModel {
 
 /** Settings of IcubForwardModel. */
 struct IcubForwardOptions {
-  /** Longest wait for a motion to settle, seconds of simulated time. */
+  /**
+   * Longest wait for a motion to settle, seconds of the robot's time, when
+   * the Interpreter settles until the motion is done (with
+   * SettleMode::FixedWait the Interpreter's fixed wait applies).
+   */
   double settleTimeout = 5.0;
 };
 
@@ -104,10 +117,16 @@ class IcubForwardModel : public ForwardModel {
   AspectKey velocity_;
 };
 
+/** Interpreter::simulated() with both arms resting (poseJoints(arm, Pose::Resting)). */
+Interpreter::Ptr restingInterpreter(
+    const HAMMER::robots::icub::InterpreterOptions& options = HAMMER::robots::icub::InterpreterOptions());
+
 /** Settings of IcubRobot. */
 struct IcubRobotOptions {
   double moveDuration = 1.0;  ///< PositionInstruction::duration of the pose moves
   IcubForwardOptions forward;
+  /** How the imitation body waits after each instruction (the paper's iCub: a fixed 4 s). */
+  HAMMER::robots::icub::InterpreterOptions bodySettle;
 };
 
 /**
@@ -117,13 +136,18 @@ struct IcubRobotOptions {
  */
 class IcubRobot : public RobotPairs {
  public:
-  /** With Interpreter::simulated(). */
+  /** With restingInterpreter(). */
   explicit IcubRobot(const IcubRobotOptions& options = IcubRobotOptions());
   /** With any Interpreter (e.g. over a real robot's backends). */
   IcubRobot(const Interpreter::Ptr& interpreter, const IcubRobotOptions& options);
 
   std::string name() const override { return "iCub"; }
   void registerPosePairs(Core& core) override;
+  /**
+   * An IcubImitationBody on a second simulated iCub (restingInterpreter()
+   * with IcubRobotOptions::bodySettle), writing the measured joints to @p out.
+   */
+  std::unique_ptr<ImitationBody> imitationBody(std::ostream& out) override;
 
   const Interpreter::Ptr& interpreter() const { return interpreter_; }
   /** The shared forward model (created by the constructor). */

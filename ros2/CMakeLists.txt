@@ -1,0 +1,179 @@
+# The ROS 2 bridge (docs/ros2.md): HAMMER on the ROS 2 wire through Cyclone
+# DDS's C API, without ROS 2 installed.
+#
+#   hammer_ros2_types   C types that idlc generates at build time from idl/
+#   hammer_ros2         the bridge library (sources and sinks on DDS topics)
+#   hammer-ros2         the installed command
+#   tests               the IDL checked against the .msg files, the marker
+#                       conversion, and the bridge against a Fast DDS peer
+#
+# The core library never sees any of this: only hammer_ros2 links Cyclone DDS.
+
+if(NOT TARGET hammer_live_macarena)
+  message(FATAL_ERROR "HAMMER_WITH_ROS2 needs HAMMER_BUILD_EXAMPLES and HAMMER_BUILD_TOOLS (the live Macarena recogniser)")
+endif()
+enable_language(C)
+find_package(CycloneDDS 0.10 REQUIRED)
+find_program(HAMMER_IDLC idlc REQUIRED)
+
+set(hammer_ros2_idl_dir ${CMAKE_CURRENT_SOURCE_DIR}/idl)
+# Every interface the bridge speaks, as <package>/msg/<Type>; the IDL of each
+# lives in idl/<package>/msg/dds_/<Type>_.idl, where rosidl_generator_dds_idl
+# would write it.
+set(hammer_ros2_interfaces
+  builtin_interfaces/msg/Duration
+  builtin_interfaces/msg/Time
+  geometry_msgs/msg/Point
+  geometry_msgs/msg/Pose
+  geometry_msgs/msg/Quaternion
+  geometry_msgs/msg/Vector3
+  hammer_msgs/msg/Confidences
+  hammer_msgs/msg/Event
+  hammer_msgs/msg/Skeleton
+  hri_msgs/msg/IdsList
+  rmw_dds_common/msg/Gid
+  rmw_dds_common/msg/NodeEntitiesInfo
+  rmw_dds_common/msg/ParticipantEntitiesInfo
+  sensor_msgs/msg/CompressedImage
+  std_msgs/msg/ColorRGBA
+  std_msgs/msg/Header
+  trajectory_msgs/msg/JointTrajectory
+  trajectory_msgs/msg/JointTrajectoryPoint
+  visualization_msgs/msg/Marker
+  visualization_msgs/msg/MarkerArray
+  visualization_msgs/msg/MeshFile
+  visualization_msgs/msg/UVCoordinate)
+set(hammer_ros2_idl_files "")
+foreach(interface IN LISTS hammer_ros2_interfaces)
+  get_filename_component(dir ${interface} DIRECTORY)
+  get_filename_component(name ${interface} NAME)
+  list(APPEND hammer_ros2_idl_files ${hammer_ros2_idl_dir}/${dir}/dds_/${name}_.idl)
+endforeach()
+# Shared with the tests (the Fast DDS peer generates its types from the same files).
+set(HAMMER_ROS2_IDL_DIR ${hammer_ros2_idl_dir} PARENT_SCOPE)
+
+# ------------------------------------------------------- idlc (Cyclone DDS types)
+# -t: no XTypes type information in the descriptors, as ROS 2's rmw_cyclonedds
+# sends none; peers then match on the type name alone, as ROS 2 nodes do.
+set(hammer_ros2_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated/cyclone)
+set(hammer_ros2_gen_sources "")
+foreach(interface IN LISTS hammer_ros2_interfaces)
+  get_filename_component(dir ${interface} DIRECTORY)
+  get_filename_component(name ${interface} NAME)
+  set(out ${hammer_ros2_gen_dir}/${dir}/dds_)
+  # Every IDL file is a dependency: an included type that changes changes the code.
+  add_custom_command(
+    OUTPUT ${out}/${name}_.c ${out}/${name}_.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${out}
+    COMMAND ${HAMMER_IDLC} -t -x final -I ${hammer_ros2_idl_dir} -o ${out} ${hammer_ros2_idl_dir}/${dir}/dds_/${name}_.idl
+    DEPENDS ${hammer_ros2_idl_files}
+    COMMENT "idlc ${interface}"
+    VERBATIM)
+  list(APPEND hammer_ros2_gen_sources ${out}/${name}_.c)
+endforeach()
+add_library(hammer_ros2_types STATIC ${hammer_ros2_gen_sources})
+target_include_directories(hammer_ros2_types PUBLIC ${hammer_ros2_gen_dir})
+target_link_libraries(hammer_ros2_types PUBLIC CycloneDDS::ddsc)
+set_target_properties(hammer_ros2_types PROPERTIES POSITION_INDEPENDENT_CODE ON C_STANDARD 99)
+
+# ------------------------------------------------------------------ the bridge
+add_library(hammer_ros2 STATIC
+  src/bridge.cpp
+  src/dds.cpp
+  src/discovery_info.cpp
+  src/markers.cpp
+  src/messages.cpp
+  src/recognition.cpp)
+add_library(hammer::ros2 ALIAS hammer_ros2)
+target_include_directories(hammer_ros2 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(hammer_ros2
+  PUBLIC hammer_live_macarena hammer_live hammer_macarena_nao hammer_skeleton hammer CycloneDDS::ddsc
+  PRIVATE hammer_ros2_types hammer_build_flags)
+
+
+
+add_executable(hammer-ros2 src/main.cpp)
+target_link_libraries(hammer-ros2 PRIVATE hammer_ros2 hammer_build_flags)
+install(TARGETS hammer-ros2 RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# ----------------------------------------------------------------------- tests
+# The bridge is tested against an independent DDS implementation: a peer on
+# Fast DDS whose types fastddsgen generates from the same IDL files. No
+# -typeobject: Cyclone DDS 0.10 drops readers of Fast DDS writers that send
+# XTypes type objects, and ROS 2's Fast DDS layer sends none either. -cs: IDL
+# identifiers are case-insensitive, but ROS 2 names a field like its type
+# (rmw_dds_common::msg::dds_::Gid_ gid_).
+if(HAMMER_BUILD_TESTS OR HAMMER_BUILD_BENCHMARKS)
+  find_package(fastrtps 2.9 REQUIRED)
+  find_program(HAMMER_FASTDDSGEN fastddsgen REQUIRED)
+  # fastddsgen writes every type of one run into one directory and includes
+  # another package's type as "<pkg>/msg/dds_/<Type>_.h": the headers are
+  # also copied into that layout so that those includes resolve.
+  set(peer_flat ${CMAKE_CURRENT_BINARY_DIR}/generated/fastdds)
+  set(peer_tree ${CMAKE_CURRENT_BINARY_DIR}/generated/fastdds_include)
+  set(peer_outputs "")
+  set(peer_sources "")
+  set(peer_copies "")
+  foreach(interface IN LISTS hammer_ros2_interfaces)
+    get_filename_component(dir ${interface} DIRECTORY)
+    get_filename_component(name ${interface} NAME)
+    foreach(suffix _.h _.cxx _PubSubTypes.h _PubSubTypes.cxx)
+      list(APPEND peer_outputs ${peer_flat}/${name}${suffix})
+    endforeach()
+    list(APPEND peer_sources ${peer_flat}/${name}_.cxx ${peer_flat}/${name}_PubSubTypes.cxx)
+    foreach(suffix _.h _PubSubTypes.h)
+      list(APPEND peer_copies COMMAND ${CMAKE_COMMAND} -E copy ${peer_flat}/${name}${suffix}
+        ${peer_tree}/${dir}/dds_/${name}${suffix})
+    endforeach()
+  endforeach()
+  add_custom_command(
+    OUTPUT ${peer_outputs}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${peer_flat}
+    COMMAND ${HAMMER_FASTDDSGEN} -replace -cs -I ${hammer_ros2_idl_dir} -d ${peer_flat} ${hammer_ros2_idl_files}
+    ${peer_copies}
+    DEPENDS ${hammer_ros2_idl_files}
+    COMMENT "fastddsgen (Fast DDS types of the test peer)"
+    VERBATIM)
+  add_library(hammer_ros2_fastdds_types STATIC ${peer_sources})
+  target_include_directories(hammer_ros2_fastdds_types PUBLIC ${peer_flat} ${peer_tree})
+  target_link_libraries(hammer_ros2_fastdds_types PUBLIC fastrtps fastcdr)
+  # Generated code: compiled as generated, without HAMMER's warning flags,
+  # and at -O1, which halves its build time; the peer needs no speed.
+  target_compile_options(hammer_ros2_fastdds_types PRIVATE -w -O1)
+  set_target_properties(hammer_ros2_fastdds_types PROPERTIES CXX_STANDARD 17)
+
+  # The peer: a Fast DDS participant on 127.0.0.1, typed writers and readers,
+  # and the recording published as Azure Kinect markers.
+  add_library(hammer_ros2_peer STATIC tests/fastdds_peer.cpp tests/bridge_process.cpp)
+  target_include_directories(hammer_ros2_peer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_link_libraries(hammer_ros2_peer
+    PUBLIC hammer_ros2_fastdds_types hammer_live_macarena hammer_skeleton hammer
+    PRIVATE hammer_build_flags)
+endif()
+
+if(HAMMER_BUILD_TESTS)
+  # Imported targets are local to the directory that found them.
+  find_package(GTest REQUIRED)
+  hammer_add_test(test_ros2_idl SOURCES tests/test_ros2_idl.cpp LIBS hammer LABELS ros2)
+  target_compile_definitions(test_ros2_idl PRIVATE
+    HAMMER_ROS2_IDL_DIR="${hammer_ros2_idl_dir}"
+    HAMMER_ROS2_MSG_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  hammer_add_test(test_ros2_markers SOURCES tests/test_ros2_markers.cpp LIBS hammer_ros2 hammer_ros2_types LABELS ros2)
+  # Both DDS implementations in one process, on 127.0.0.1.
+  hammer_add_test(test_ros2_wire SOURCES tests/test_ros2_wire.cpp LIBS hammer_ros2 hammer_ros2_peer LABELS ros2)
+  set_tests_properties(test_ros2_wire PROPERTIES TIMEOUT 60 ENVIRONMENT HAMMER_ROS2_DOMAIN=110)
+  hammer_add_test(test_ros2_bridge SOURCES tests/test_ros2_bridge.cpp LIBS hammer_ros2_peer LABELS ros2)
+  target_compile_definitions(test_ros2_bridge PRIVATE HAMMER_ROS2_BRIDGE="$<TARGET_FILE:hammer-ros2>")
+  add_dependencies(test_ros2_bridge hammer-ros2)
+  set_tests_properties(test_ros2_bridge PROPERTIES TIMEOUT 120 ENVIRONMENT HAMMER_ROS2_DOMAIN=150)
+  add_test(NAME hammer_ros2_help COMMAND hammer-ros2 --help)
+  set_tests_properties(hammer_ros2_help PROPERTIES LABELS ros2
+    PASS_REGULAR_EXPRESSION "hammer_msgs/msg/Event.*QoS: reliable")
+endif()
+
+if(HAMMER_BUILD_BENCHMARKS)
+  # Latency from a MarkerArray to its events, against hammer-live's path (scripts/bench.sh).
+  find_package(benchmark REQUIRED)
+  add_executable(bench_ros2 benchmarks/bench_ros2.cpp)
+  target_link_libraries(bench_ros2 PRIVATE hammer_ros2 hammer_ros2_peer benchmark::benchmark hammer_build_flags)
+endif()
