@@ -87,11 +87,7 @@ thread_local bool Recycler<D>::gone_ = false;
 /** Allocates the control blocks of recycled objects from the recycler of their type. */
 template <class T, class D>
 struct RecyclingAllocator {
-  typedef T value_type;
-  template <class U>
-  struct rebind {
-    typedef RecyclingAllocator<U, D> other;
-  };
+  typedef T value_type;  // rebound by std::allocator_traits' default (the first template argument)
 
   RecyclingAllocator() = default;
   template <class U>
