@@ -23,8 +23,10 @@ hammer_library(hammer hammer
   fork_join_pool.cpp
   lanes.cpp
   models.cpp
+  state.cpp
   schedule.cpp
   step_runner.cpp
+  typed_pair.cpp
   version.cpp)
 target_compile_features(hammer PUBLIC cxx_std_17)
 target_link_libraries(hammer PUBLIC Boost::boost Threads::Threads PRIVATE Boost::thread $<BUILD_INTERFACE:hammer_build_flags>)

@@ -19,6 +19,7 @@
 #include <hammer/forward_model.hpp>
 #include <hammer/inverse_model.hpp>
 #include <hammer/state.hpp>
+#include <hammer/typed_pair.hpp>
 
 namespace HAMMER {
 
@@ -126,10 +127,15 @@ enum class PairStatus {
   Failed    ///< a model or its confidence function threw: no signals, no prediction
 };
 
-/** One pair's output of a step: the objects the Core holds (shared, never copied). */
+/**
+ * One pair's output of a step: the objects the Core holds (shared, never
+ * copied). A TypedPair has none to share: its commands and predictions are
+ * written in place into buffers the Core reuses every step, so both are null
+ * for it whatever its status.
+ */
 struct PairOutput {
-  Signals::KPtr signals;   ///< what the inverse model returned (null unless Ran)
-  State::KPtr prediction;  ///< the prediction it holds for the next step (null if none)
+  Signals::KPtr signals;   ///< what the inverse model returned (null unless Ran; null for a TypedPair)
+  State::KPtr prediction;  ///< the prediction it holds for the next step (null if none or a TypedPair)
   PairStatus status = PairStatus::NotRun;
 };
 
@@ -220,9 +226,19 @@ class Core {
   void registerPair(const InverseModel::Ptr& inverse, const ForwardModel::Ptr& forward,
                     const PairOptions& options);
 
+  /**
+   * Registers a pair written on typed handles (see TypedPair), named after
+   * it. Its aspects and commands are resolved here, once; it uses its own
+   * confidence() rather than a confidence function.
+   * @throws RegistrationError on a null pair, a duplicate name, an unknown
+   * dependency, or PairOptions::confidence set
+   */
+  void registerPair(const TypedPair::Ptr& pair);
+  void registerPair(const TypedPair::Ptr& pair, const PairOptions& options);
+
   /** Sets the Core-wide confidence function (required before the first step). */
   void setConfidenceFunction(const ConfidenceFunction& function);
-  /** Overrides the confidence function of one pair. @throws UsageError if unknown */
+  /** Overrides the confidence function of one pair. @throws UsageError if unknown or a TypedPair */
   void setConfidenceFunction(const std::string& pair, const ConfidenceFunction& function);
 
   /**

@@ -15,4 +15,5 @@
 #include <hammer/inverse_model.hpp>
 #include <hammer/state.hpp>
 #include <hammer/string_vector.hpp>
+#include <hammer/typed_pair.hpp>
 #include <hammer/version.hpp>
