@@ -251,6 +251,7 @@ ModelSet modelsWithDetector() {
   m.detector = fitDetector(stats);
   m.detector.on = 0.9;
   m.detector.off = 0.5;
+  m.detector.posteriorFires = {false, false, true};
   return m;
 }
 
@@ -339,6 +340,9 @@ TEST(ModelFile, DetectorRoundTripAndOlderVersions) {
   ASSERT_FALSE(r.detector.empty());
   EXPECT_EQ(r.detector.classes, 3u);
   EXPECT_DOUBLE_EQ(r.detector.on, 0.9);
+  EXPECT_FALSE(r.detector.firesByPosterior(1));
+  EXPECT_TRUE(r.detector.firesByPosterior(2));
+  EXPECT_NE(file.str().find(" fires posterior weights "), std::string::npos);
   std::vector<double> x(r.detector.dims, 0.5), p, q;
   m.detector.posterior(x, p);
   r.detector.posterior(x, q);

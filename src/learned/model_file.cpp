@@ -293,6 +293,12 @@ void readDetector(Reader& r, ModelSet& m) {
     if (std::size_t(r.integer("a class number", 0, 100000)) != c) r.fail(nc, "classes must come in order");
     r.keyword("bias");
     d.bias[c] = r.number("a bias");
+    r.keyword("fires");
+    const std::size_t fc = r.column();
+    const std::string fires = r.word("detector or posterior");
+    if (fires != "detector" && fires != "posterior")
+      r.fail(fc, "expected detector or posterior, got '" + fires + "'");
+    d.posteriorFires.push_back(fires == "posterior");
     r.keyword("weights");
     for (std::size_t i = 0; i < d.dims; ++i) d.weights[c * d.dims + i] = r.number("a weight");
     r.endOfLine();
@@ -492,7 +498,8 @@ void writeModelSet(std::ostream& out, const ModelSet& m) {
     s << "detector classes " << d.classes << " inputs " << d.dims << " on " << d.on << " off " << d.off
       << " refractory " << d.refractoryFrames << '\n';
     for (std::size_t c = 0; c < d.classes; ++c) {
-      s << "class " << c << " bias " << d.bias[c] << " weights";
+      s << "class " << c << " bias " << d.bias[c] << " fires "
+        << (d.firesByPosterior(c) ? "posterior" : "detector") << " weights";
       for (std::size_t i = 0; i < d.dims; ++i) s << ' ' << d.weights[c * d.dims + i];
       s << '\n';
     }

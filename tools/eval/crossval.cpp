@@ -101,7 +101,7 @@ std::size_t bestOf(const std::vector<Evaluation>& scored) {
 // returned is fitted on every training subject.
 void chooseDetector(const std::vector<std::vector<Replay>>& replays,
                     const std::vector<learned::ModelSet>& models, const std::vector<int>& gestures,
-                    learned::Detector& detector, double& bestF1) {
+                    const Evaluation& probabilistic, learned::Detector& detector, double& bestF1) {
   const std::size_t classes = models.front().gestures.size() + 1;
   const std::size_t dims = learned::DetectorInput::sizeFor(models.front().features.size(), classes);
   std::vector<learned::DetectorStats> stats(replays.size(), learned::DetectorStats(classes, dims));
@@ -136,7 +136,18 @@ void chooseDetector(const std::vector<std::vector<Replay>>& replays,
   detector = learned::fitDetector(all);
   detector.on = levels[best];
   detector.off = levels[best] - kDetectorRearm;
-  bestF1 = scored[best].macroF1();
+  // Per gesture, the trigger that did better on the training people: the
+  // detector's, or the probabilistic mode's (ties to the detector).
+  const learned::ModelSet& shape = models.front();
+  detector.posteriorFires.assign(classes, false);
+  bestF1 = 0;
+  for (int g : gestures) {
+    const double byDetector = scored[best].score(g).f1, byPosterior = probabilistic.score(g).f1;
+    for (std::size_t k = 0; k < shape.gestures.size(); ++k) {
+      if (shape.gestures[k].label == g) detector.posteriorFires[k + 1] = byPosterior > byDetector;
+    }
+    bestF1 += std::max(byDetector, byPosterior) / double(gestures.size());
+  }
 }
 
 // Inner leave-one-subject-out over @p training (pointers into the loaded set).
@@ -165,6 +176,7 @@ void innerChoice(const std::vector<const Loaded*>& training, const std::vector<l
     }
   }
   const std::vector<int> gestures = scoredLabelsOf(specs);
+  Evaluation bestProbabilistic(gestures);
   for (LearnedMode mode : {LearnedMode::Additive, LearnedMode::Probabilistic}) {
     const std::vector<LearnedDecision> grid = decisionGrid(mode);
     std::vector<Evaluation> scored(grid.size(), Evaluation(gestures));
@@ -185,8 +197,9 @@ void innerChoice(const std::vector<const Loaded*>& training, const std::vector<l
     const std::size_t best = bestOf(scored);
     (mode == LearnedMode::Additive ? additive : probabilistic) = grid[best];
     (mode == LearnedMode::Additive ? additiveF1 : probabilisticF1) = scored[best].macroF1();
+    if (mode == LearnedMode::Probabilistic) bestProbabilistic = scored[best];
   }
-  chooseDetector(replays, models, gestures, detector, detectorF1);
+  chooseDetector(replays, models, gestures, bestProbabilistic, detector, detectorF1);
 }
 
 std::vector<Event> baselineEvents(const learned::Demonstration& demo, const GestureSet& set) {
@@ -212,6 +225,7 @@ void runFold(const std::string& held, const std::vector<Loaded>& all, const Gest
   std::vector<const learned::Demonstration*> learnOn;
   for (const Loaded* l : training) learnOn.push_back(&l->demo);
   learned::ModelSet models = learned::train(learnOn, specs, options);
+  models.detector = detector;
   const std::vector<int> gestures = scoredLabelsOf(specs);
   for (Scores* s : {&out.baseline, &out.additive, &out.probabilistic, &out.detector}) {
     s->tight = s->loose = Evaluation(gestures);
@@ -223,13 +237,15 @@ void runFold(const std::string& held, const std::vector<Loaded>& all, const Gest
     const LearnedTrace trace = runLearned(l->demo, models);
     scoreEvents(out.additive, *l, learnedEvents(trace, models, LearnedMode::Additive, out.additiveChoice));
     std::vector<std::vector<double>> posterior;
-    scoreEvents(
-        out.probabilistic, *l,
-        learnedEvents(trace, models, LearnedMode::Probabilistic, out.probabilisticChoice, &posterior));
+    const std::vector<Event> probabilisticEvents =
+        learnedEvents(trace, models, LearnedMode::Probabilistic, out.probabilisticChoice, &posterior);
+    scoreEvents(out.probabilistic, *l, probabilisticEvents);
     const std::vector<std::vector<double>> p =
         detectorPosteriors(detectorInputs(l->demo, trace, models), detector);
-    scoreEvents(out.detector, *l,
-                detectorEvents(trace, p, models, detector.on, detector.off, detector.refractoryFrames));
+    scoreEvents(
+        out.detector, *l,
+        combinedEvents(detectorEvents(trace, p, models, detector.on, detector.off, detector.refractoryFrames),
+                       probabilisticEvents, models));
     for (const auto& kv : anticipation(l->demo, trace, models, posterior))
       out.anticipation[kv.first].merge(kv.second);
   }

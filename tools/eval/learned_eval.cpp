@@ -186,6 +186,25 @@ std::vector<Event> detectorEvents(const LearnedTrace& trace,
   return events;
 }
 
+std::vector<Event> combinedEvents(const std::vector<Event>& detector, const std::vector<Event>& probabilistic,
+                                  const learned::ModelSet& models) {
+  auto byPosterior = [&](int label) {
+    for (std::size_t g = 0; g < models.gestures.size(); ++g) {
+      if (models.gestures[g].label == label) return models.detector.firesByPosterior(g + 1);
+    }
+    return false;
+  };
+  std::vector<Event> out;
+  for (const Event& e : detector) {
+    if (!byPosterior(e.gesture)) out.push_back(e);
+  }
+  for (const Event& e : probabilistic) {
+    if (byPosterior(e.gesture)) out.push_back(e);
+  }
+  std::stable_sort(out.begin(), out.end(), [](const Event& a, const Event& b) { return a.frame < b.frame; });
+  return out;
+}
+
 std::vector<TruthItem> truthOf(const learned::Demonstration& demo, const std::vector<int>& scoredLabels) {
   std::vector<double> times;
   for (const skeleton::Skeleton& f : demo.frames) times.push_back(f.time);

@@ -105,6 +105,14 @@ std::vector<Event> detectorEvents(const LearnedTrace& trace,
                                   const learned::ModelSet& models, double on, double off,
                                   std::size_t refractoryFrames);
 
+/**
+ * The events of the recogniser "learned + detector": for each gesture, the
+ * detector's events, or the probabilistic mode's where
+ * Detector::posteriorFires says so; in frame order.
+ */
+std::vector<Event> combinedEvents(const std::vector<Event>& detector, const std::vector<Event>& probabilistic,
+                                  const learned::ModelSet& models);
+
 /** The ground truth of a demonstration as hammer-eval scores it (strike labels for PRECOG). */
 std::vector<TruthItem> truthOf(const learned::Demonstration& demo, const std::vector<int>& scoredLabels);
 

@@ -59,19 +59,22 @@ void evaluateLearned(FileOutcome& out, const learned::ModelSet& models, const st
   const std::vector<TruthItem> truth = truthOf(demo, scored);
   const LearnedTrace trace = runLearned(demo, models);
   const double seconds = durationOf(trace.times);
+  std::vector<Event> probabilisticEvents;
   for (LearnedMode mode : {LearnedMode::Additive, LearnedMode::Probabilistic}) {
     Scores& s = mode == LearnedMode::Additive ? out.learnedAdditive : out.learnedProbabilistic;
     s.tight = s.loose = Evaluation(scored);
     const std::vector<Event> events = learnedEvents(trace, models, mode, decisionOf(models, mode));
     s.tight.add(truth, events, kTightTolerance, seconds);
     s.loose.add(truth, events, kLooseTolerance, seconds);
+    if (mode == LearnedMode::Probabilistic) probabilisticEvents = events;
   }
   out.learned = true;
   if (!models.detector.empty()) {
     const learned::Detector& d = models.detector;
     const std::vector<Event> events =
-        detectorEvents(trace, detectorPosteriors(detectorInputs(demo, trace, models), d), models, d.on, d.off,
-                       d.refractoryFrames);
+        combinedEvents(detectorEvents(trace, detectorPosteriors(detectorInputs(demo, trace, models), d),
+                                      models, d.on, d.off, d.refractoryFrames),
+                       probabilisticEvents, models);
     out.learnedDetector.tight = out.learnedDetector.loose = Evaluation(scored);
     out.learnedDetector.tight.add(truth, events, kTightTolerance, seconds);
     out.learnedDetector.loose.add(truth, events, kLooseTolerance, seconds);

@@ -100,6 +100,15 @@ struct Detector {
   std::size_t classes = 0, dims = 0;
   std::vector<double> weights;  ///< classes x dims: Σ⁻¹ μ_c
   std::vector<double> bias;     ///< per class: log prior − μ_c · Σ⁻¹ μ_c / 2
+  /**
+   * Per class (empty: none): true when the gesture's events come from the
+   * probabilistic mode's trigger (posterior.hpp) rather than from the
+   * detector's, where the training people's cross-validation found the
+   * posterior better for that gesture.
+   */
+  std::vector<bool> posteriorFires;
+  /** True if class @p c fires through the probabilistic mode (see posteriorFires). */
+  bool firesByPosterior(std::size_t c) const { return c < posteriorFires.size() && posteriorFires[c]; }
   /** Firing and re-arming levels of the posterior, and the refractory period (frames). */
   double on = 0.9, off = 0.6;
   std::size_t refractoryFrames = 15;

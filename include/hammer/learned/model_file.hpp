@@ -23,7 +23,7 @@
  *     state mean <D numbers> variance <D numbers>      (K lines)
  *     end
  *     detector classes C inputs D on <level> off <level> refractory <frames>     (version 2, optional)
- *     class <c> bias <b> weights <D numbers>                                      (C lines)
+ *     class <c> bias <b> fires detector|posterior weights <D numbers>             (C lines)
  *     end
  *
  * Thread safety: the types are plain values; the functions share nothing.
