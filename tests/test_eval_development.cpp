@@ -58,7 +58,7 @@ TEST(EvalDevelopment, Msrc12LeaveOneSubjectOut) {
   EXPECT_EQ(cv.baseline.tight.items(), 743u);
   EXPECT_EQ(cv.detector.tight.items(), 743u);
   EXPECT_GE(cv.detector.tight.macroF1(), 0.70);
-  EXPECT_LT(cv.detector.tight.falsePositivesPerMinute(), 3.4);
+  EXPECT_LT(cv.detector.tight.falsePositivesPerMinute(), 3.7);
   EXPECT_GE(cv.probabilistic.tight.macroF1(), 0.64);
   EXPECT_GE(cv.additive.tight.macroF1(), 0.63);
   EXPECT_GE(cv.probabilistic.loose.truePositives(), cv.probabilistic.tight.truePositives());
@@ -72,7 +72,7 @@ TEST(EvalDevelopment, PrecogLeaveOnePersonOut) {
   ASSERT_EQ(cv.subjects.size(), 4u);
   EXPECT_EQ(cv.probabilistic.tight.items(), 48u);
   EXPECT_GE(cv.probabilistic.tight.macroF1(), 0.48);
-  EXPECT_GE(cv.detector.tight.macroF1(), 0.64);
+  EXPECT_GE(cv.detector.tight.macroF1(), 0.66);
 }
 
 TEST(EvalDevelopment, ResultsDoNotDependOnTheThreadCount) {

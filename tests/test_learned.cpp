@@ -249,8 +249,8 @@ ModelSet modelsWithDetector() {
     stats.add(x, i % 3);
   }
   m.detector = fitDetector(stats);
-  m.detector.on = 0.9;
-  m.detector.off = 0.5;
+  m.detector.on = {1.0, 0.9, 0.8};
+  m.detector.off = {1.0, 0.5, 0.4};
   m.detector.posteriorFires = {false, false, true};
   return m;
 }
@@ -309,7 +309,7 @@ TEST(Detector, InputsFollowTheFeaturesAndThePairs) {
 }
 
 TEST(Detector, TriggerFiresOnceJustAfterThePeak) {
-  ActionPointTrigger t({false, true, true}, 0.6, 0.3, 5);
+  ActionPointTrigger t({false, true, true}, {1.0, 0.6, 0.6}, {1.0, 0.3, 0.3}, 5);
   // The smoothed posterior of class 1 rises, peaks and falls (5-frame mean).
   const std::vector<double> rise = {0.0, 0.9, 0.9, 0.9, 0.9, 0.95, 0.5, 0.4, 0.1, 0.0, 0.0, 0.0};
   std::vector<int> fired;
@@ -327,7 +327,8 @@ TEST(Detector, TriggerFiresOnceJustAfterThePeak) {
   // The smoothed value peaks at frame 5 (0.91, the mean of frames 1-5) and falls at frame 6 (0.83).
   EXPECT_EQ(at, 6u);
   // Class 0 (none) never fires, even when certain.
-  ActionPointTrigger u({false, true}, 0.6, 0.3, 5);
+  ActionPointTrigger u({false, true}, {1.0, 0.6}, {1.0, 0.3}, 5);
+  EXPECT_THROW(ActionPointTrigger({false, true}, {0.6}, {0.3}, 5), UsageError);
   for (int f = 0; f < 10; ++f) EXPECT_EQ(u.update({1.0, 0.0}), -1);
 }
 
@@ -339,7 +340,8 @@ TEST(ModelFile, DetectorRoundTripAndOlderVersions) {
   const ModelSet r = readModelSet(file, "memory");
   ASSERT_FALSE(r.detector.empty());
   EXPECT_EQ(r.detector.classes, 3u);
-  EXPECT_DOUBLE_EQ(r.detector.on, 0.9);
+  EXPECT_EQ(r.detector.on, m.detector.on);
+  EXPECT_EQ(r.detector.off, m.detector.off);
   EXPECT_FALSE(r.detector.firesByPosterior(1));
   EXPECT_TRUE(r.detector.firesByPosterior(2));
   EXPECT_NE(file.str().find(" fires posterior weights "), std::string::npos);

@@ -243,15 +243,18 @@ void Detector::posterior(const std::vector<double>& input, std::vector<double>& 
   for (double& v : out) v /= sum;
 }
 
-ActionPointTrigger::ActionPointTrigger(std::vector<bool> reported, double on, double off,
-                                       std::size_t refractoryFrames)
+ActionPointTrigger::ActionPointTrigger(std::vector<bool> reported, std::vector<double> on,
+                                       std::vector<double> off, std::size_t refractoryFrames)
     : reported_(std::move(reported)),
-      on_(on),
-      off_(off),
+      on_(std::move(on)),
+      off_(std::move(off)),
       refractory_(refractoryFrames),
       armed_(reported_.size(), true),
       peak_(reported_.size(), -1.0),
-      sinceEvent_(std::numeric_limits<std::size_t>::max() / 2) {}
+      sinceEvent_(std::numeric_limits<std::size_t>::max() / 2) {
+  if (on_.size() != reported_.size() || off_.size() != reported_.size())
+    throw UsageError("ActionPointTrigger: one firing and one re-arming level per class are needed");
+}
 
 int ActionPointTrigger::update(const std::vector<double>& posterior) {
   if (posterior.size() != reported_.size())
@@ -268,14 +271,14 @@ int ActionPointTrigger::update(const std::vector<double>& posterior) {
     double p = 0;
     for (const std::vector<double>& r : recent_) p += r[c];
     p /= double(recent_.size());
-    if (p < off_) {
+    if (p < off_[c]) {
       armed_[c] = true;
       peak_[c] = -1;
     }
     if (!armed_[c]) continue;
-    if (p >= on_ && p >= peak_[c]) {
+    if (p >= on_[c] && p >= peak_[c]) {
       peak_[c] = p;
-    } else if (peak_[c] >= on_) {
+    } else if (peak_[c] >= on_[c]) {
       // The posterior has passed its peak: the action point was the last
       // frame. One action at a time: of several gestures peaking together,
       // the highest peak fires and the others are spent.

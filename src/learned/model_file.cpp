@@ -121,8 +121,13 @@ void validate(const ModelSet& m) {
       throw UsageError("detector: needs " + std::to_string(m.gestures.size() + 1) + " classes of " +
                        std::to_string(D) + " inputs");
     }
-    if (!probability(det.on) || !probability(det.off) || det.off > det.on)
-      throw UsageError("detector: levels out of range (0 <= off <= on <= 1)");
+    if (det.on.size() != det.classes || det.off.size() != det.classes)
+      throw UsageError("detector: needs a firing and a re-arming level per class");
+    for (std::size_t c = 0; c < det.classes; ++c) {
+      if (!probability(det.on[c]) || !probability(det.off[c]) || det.off[c] > det.on[c])
+        throw UsageError("detector: levels of class " + std::to_string(c) +
+                         " out of range (0 <= off <= on <= 1)");
+    }
     for (const std::vector<double>* v : {&det.weights, &det.bias}) {
       for (double x : *v) {
         if (!std::isfinite(x)) throw UsageError("detector: weights and biases must be finite");
@@ -277,10 +282,6 @@ void readDetector(Reader& r, ModelSet& m) {
                    std::to_string(m.gestures.size()) + " gestures has " + std::to_string(expected) +
                    " inputs");
   }
-  r.keyword("on");
-  d.on = r.number("a firing level");
-  r.keyword("off");
-  d.off = r.number("a re-arming level");
   r.keyword("refractory");
   d.refractoryFrames = std::size_t(r.integer("a refractory frame count", 0, 100000));
   r.endOfLine();
@@ -293,6 +294,10 @@ void readDetector(Reader& r, ModelSet& m) {
     if (std::size_t(r.integer("a class number", 0, 100000)) != c) r.fail(nc, "classes must come in order");
     r.keyword("bias");
     d.bias[c] = r.number("a bias");
+    r.keyword("on");
+    d.on.push_back(r.number("a firing level"));
+    r.keyword("off");
+    d.off.push_back(r.number("a re-arming level"));
     r.keyword("fires");
     const std::size_t fc = r.column();
     const std::string fires = r.word("detector or posterior");
@@ -495,10 +500,10 @@ void writeModelSet(std::ostream& out, const ModelSet& m) {
   }
   if (!m.detector.empty()) {
     const Detector& d = m.detector;
-    s << "detector classes " << d.classes << " inputs " << d.dims << " on " << d.on << " off " << d.off
-      << " refractory " << d.refractoryFrames << '\n';
+    s << "detector classes " << d.classes << " inputs " << d.dims << " refractory " << d.refractoryFrames
+      << '\n';
     for (std::size_t c = 0; c < d.classes; ++c) {
-      s << "class " << c << " bias " << d.bias[c] << " fires "
+      s << "class " << c << " bias " << d.bias[c] << " on " << d.on[c] << " off " << d.off[c] << " fires "
         << (d.firesByPosterior(c) ? "posterior" : "detector") << " weights";
       for (std::size_t i = 0; i < d.dims; ++i) s << ' ' << d.weights[c * d.dims + i];
       s << '\n';

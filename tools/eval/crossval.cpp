@@ -119,32 +119,41 @@ void chooseDetector(const std::vector<std::vector<Replay>>& replays,
     for (std::size_t o = 0; o < replays.size(); ++o) {
       if (o != f) others.merge(stats[o]);
     }
-    const learned::Detector d = learned::fitDetector(others);
+    learned::Detector d = learned::fitDetector(others);
     for (std::size_t r = 0; r < replays[f].size(); ++r) {
       const std::vector<std::vector<double>> p = detectorPosteriors(inputs[f][r], d);
       for (std::size_t l = 0; l < levels.size(); ++l) {
-        scored[l].add(replays[f][r].recording->truth,
-                      detectorEvents(replays[f][r].trace, p, models[f], levels[l], levels[l] - kDetectorRearm,
-                                     d.refractoryFrames),
+        d.on.assign(classes, levels[l]);
+        d.off.assign(classes, levels[l] - kDetectorRearm);
+        scored[l].add(replays[f][r].recording->truth, detectorEvents(replays[f][r].trace, p, models[f], d),
                       kTightTolerance, replays[f][r].recording->seconds);
       }
     }
   }
-  const std::size_t best = bestOf(scored);
   learned::DetectorStats all(classes, dims);
   for (const learned::DetectorStats& s : stats) all.merge(s);
   detector = learned::fitDetector(all);
-  detector.on = levels[best];
-  detector.off = levels[best] - kDetectorRearm;
-  // Per gesture, the trigger that did better on the training people: the
-  // detector's, or the probabilistic mode's (ties to the detector).
-  const learned::ModelSet& shape = models.front();
+  detector.on.assign(classes, 1.0);
+  detector.off.assign(classes, 1.0);
   detector.posteriorFires.assign(classes, false);
+  // Per gesture, its best level (ties to fewer false positives, then to the
+  // lower level), then the trigger that did better on the training people:
+  // the detector's, or the probabilistic mode's (ties to the detector).
+  const learned::ModelSet& shape = models.front();
   bestF1 = 0;
   for (int g : gestures) {
+    std::size_t best = 0;
+    for (std::size_t l = 1; l < levels.size(); ++l) {
+      const GestureScore a = scored[l].score(g), b = scored[best].score(g);
+      if (a.f1 > b.f1 + 1e-12 || (std::abs(a.f1 - b.f1) <= 1e-12 && a.falsePositives < b.falsePositives))
+        best = l;
+    }
     const double byDetector = scored[best].score(g).f1, byPosterior = probabilistic.score(g).f1;
     for (std::size_t k = 0; k < shape.gestures.size(); ++k) {
-      if (shape.gestures[k].label == g) detector.posteriorFires[k + 1] = byPosterior > byDetector;
+      if (shape.gestures[k].label != g) continue;
+      detector.on[k + 1] = levels[best];
+      detector.off[k + 1] = levels[best] - kDetectorRearm;
+      detector.posteriorFires[k + 1] = byPosterior > byDetector;
     }
     bestF1 += std::max(byDetector, byPosterior) / double(gestures.size());
   }
@@ -222,6 +231,7 @@ void runFold(const std::string& held, const std::vector<Loaded>& all, const Gest
   innerChoice(training, specs, options, out.additiveChoice, out.probabilisticChoice, out.innerAdditiveF1,
               out.innerProbabilisticF1, detector, out.innerDetectorF1);
   out.detectorOn = detector.on;
+  out.detectorByPosterior = detector.posteriorFires;
   std::vector<const learned::Demonstration*> learnOn;
   for (const Loaded* l : training) learnOn.push_back(&l->demo);
   learned::ModelSet models = learned::train(learnOn, specs, options);
@@ -242,10 +252,8 @@ void runFold(const std::string& held, const std::vector<Loaded>& all, const Gest
     scoreEvents(out.probabilistic, *l, probabilisticEvents);
     const std::vector<std::vector<double>> p =
         detectorPosteriors(detectorInputs(l->demo, trace, models), detector);
-    scoreEvents(
-        out.detector, *l,
-        combinedEvents(detectorEvents(trace, p, models, detector.on, detector.off, detector.refractoryFrames),
-                       probabilisticEvents, models));
+    scoreEvents(out.detector, *l,
+                combinedEvents(detectorEvents(trace, p, models, detector), probabilisticEvents, models));
     for (const auto& kv : anticipation(l->demo, trace, models, posterior))
       out.anticipation[kv.first].merge(kv.second);
   }

@@ -36,7 +36,9 @@ struct SubjectResult {
   std::size_t frames = 0;
   Scores baseline, additive, probabilistic, detector;
   LearnedDecision additiveChoice, probabilisticChoice;
-  double detectorOn = 0;  ///< the detector's firing level chosen by the inner cross-validation
+  /** Per detector class (none first): the firing level, and whether it fires through the posterior. */
+  std::vector<double> detectorOn;
+  std::vector<bool> detectorByPosterior;
   double innerAdditiveF1 = 0, innerProbabilisticF1 = 0, innerDetectorF1 = 0;  ///< best inner figure
   std::map<int, Anticipation> anticipation;
 };

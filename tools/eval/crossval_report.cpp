@@ -55,6 +55,19 @@ const Scores CrossValidation::*const kPooledScores[] = {
     &CrossValidation::baseline, &CrossValidation::additive, &CrossValidation::probabilistic,
     &CrossValidation::detector};
 
+// Per gesture class of the detector: its firing level, or P when it fires by the posterior.
+std::string detectorChoice(const SubjectResult& r) {
+  std::string s;
+  for (std::size_t c = 1; c < r.detectorOn.size(); ++c) {
+    const bool p = c < r.detectorByPosterior.size() && r.detectorByPosterior[c];
+    // A class that never fires (a distractor) keeps the level 1 and shows as '-'.
+    s += (c > 1 ? " " : "") + (p                        ? std::string("P")
+                               : r.detectorOn[c] >= 1.0 ? "-"
+                                                        : fixed(r.detectorOn[c], 3));
+  }
+  return s;
+}
+
 std::string gestureLabel(const CrossValidation& cv, int g) {
   for (const learned::GestureSpec& s : cv.learnedGestures) {
     if (s.label == g) return s.name;
@@ -105,7 +118,8 @@ void writeSet(std::ostream& out, const CrossValidation& cv, const std::string& t
       << ": macro-F1 at +-10 frames, false positives per minute, chosen parameters\n";
   out << pad(unit, 12) << lpad("rec", 4) << lpad("baseline", 10) << lpad("additive", 10)
       << lpad("probab.", 10) << lpad("detector", 10) << lpad("FP/min b/a/p/d", 22)
-      << "   additive on | probabilistic T, on | detector on   (inner F1 a/p/d)\n";
+      << "   additive on | probabilistic T, on | detector per gesture: level, or P (by the posterior)   "
+         "(inner F1 a/p/d)\n";
   for (const SubjectResult& r : cv.subjects) {
     out << pad(r.subject, 12) << lpad(std::to_string(r.recordings), 4);
     for (int m = 0; m < kRecognisers; ++m) out << lpad(fixed((r.*kSubjectScores[m]).tight.macroF1(), 3), 10);
@@ -115,7 +129,7 @@ void writeSet(std::ostream& out, const CrossValidation& cv, const std::string& t
                     fixed(r.detector.tight.falsePositivesPerMinute(), 1),
                 22)
         << "   " << fixed(r.additiveChoice.on, 2) << " | " << fixed(r.probabilisticChoice.temperature, 2)
-        << ", " << fixed(r.probabilisticChoice.on, 2) << " | " << fixed(r.detectorOn, 2) << "   ("
+        << ", " << fixed(r.probabilisticChoice.on, 2) << " | " << detectorChoice(r) << "   ("
         << fixed(r.innerAdditiveF1, 3) << "/" << fixed(r.innerProbabilisticF1, 3) << "/"
         << fixed(r.innerDetectorF1, 3) << ")\n";
   }
@@ -132,6 +146,16 @@ void writeSet(std::ostream& out, const CrossValidation& cv, const std::string& t
         << lpad(a.leadMs.empty() ? "-" : fixed(percentile(a.leadMs, 75), 0), 7)
         << lpad(a.progressAtAction.empty() ? "-" : fixed(percentile(a.progressAtAction, 50), 2), 35) << "\n";
   }
+}
+
+// The detector's choice per gesture class: its firing level, or null when it fires by the posterior.
+std::string jsonLevels(const SubjectResult& r) {
+  std::string s = "[";
+  for (std::size_t c = 1; c < r.detectorOn.size(); ++c) {
+    const bool p = c < r.detectorByPosterior.size() && r.detectorByPosterior[c];
+    s += (c > 1 ? ", " : "") + (p ? std::string("null") : num(r.detectorOn[c]));
+  }
+  return s + "]";
 }
 
 void jsonScores(std::ostream& out, const Evaluation& e, const CrossValidation& cv) {
@@ -187,7 +211,7 @@ void jsonSet(std::ostream& out, const CrossValidation& cv) {
         << ", \"additive_on\": " << num(r.additiveChoice.on)
         << ", \"probabilistic_temperature\": " << num(r.probabilisticChoice.temperature)
         << ", \"probabilistic_on\": " << num(r.probabilisticChoice.on)
-        << ", \"detector_on\": " << num(r.detectorOn) << ", \"inner_f1_additive\": " << num(r.innerAdditiveF1)
+        << ", \"detector_levels\": " << jsonLevels(r) << ", \"inner_f1_additive\": " << num(r.innerAdditiveF1)
         << ", \"inner_f1_probabilistic\": " << num(r.innerProbabilisticF1)
         << ", \"inner_f1_detector\": " << num(r.innerDetectorF1) << ",\n       \"scores\": ";
     jsonModes(out, {&r.baseline, &r.additive, &r.probabilistic, &r.detector}, cv, "       ");

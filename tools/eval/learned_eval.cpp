@@ -170,11 +170,10 @@ std::vector<std::vector<double>> detectorPosteriors(const std::vector<std::vecto
 
 std::vector<Event> detectorEvents(const LearnedTrace& trace,
                                   const std::vector<std::vector<double>>& posteriors,
-                                  const learned::ModelSet& models, double on, double off,
-                                  std::size_t refractoryFrames) {
+                                  const learned::ModelSet& models, const learned::Detector& detector) {
   std::vector<bool> reported(models.gestures.size() + 1, false);
   for (std::size_t g = 0; g < models.gestures.size(); ++g) reported[g + 1] = models.gestures[g].reported;
-  learned::ActionPointTrigger trigger(reported, on, off, refractoryFrames);
+  learned::ActionPointTrigger trigger(reported, detector.on, detector.off, detector.refractoryFrames);
   std::vector<Event> events;
   for (std::size_t f = 0; f < posteriors.size(); ++f) {
     const int fired = trigger.update(posteriors[f]);

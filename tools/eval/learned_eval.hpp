@@ -99,11 +99,10 @@ void addDetectorStats(const learned::Demonstration& demo, const std::vector<std:
 std::vector<std::vector<double>> detectorPosteriors(const std::vector<std::vector<double>>& inputs,
                                                     const learned::Detector& detector);
 
-/** The events of the detector's trigger on @p posteriors with levels @p on, @p off. */
+/** The events of the detector's trigger on @p posteriors with the levels of @p detector. */
 std::vector<Event> detectorEvents(const LearnedTrace& trace,
                                   const std::vector<std::vector<double>>& posteriors,
-                                  const learned::ModelSet& models, double on, double off,
-                                  std::size_t refractoryFrames);
+                                  const learned::ModelSet& models, const learned::Detector& detector);
 
 /**
  * The events of the recogniser "learned + detector": for each gesture, the

@@ -71,10 +71,9 @@ void evaluateLearned(FileOutcome& out, const learned::ModelSet& models, const st
   out.learned = true;
   if (!models.detector.empty()) {
     const learned::Detector& d = models.detector;
-    const std::vector<Event> events =
-        combinedEvents(detectorEvents(trace, detectorPosteriors(detectorInputs(demo, trace, models), d),
-                                      models, d.on, d.off, d.refractoryFrames),
-                       probabilisticEvents, models);
+    const std::vector<Event> events = combinedEvents(
+        detectorEvents(trace, detectorPosteriors(detectorInputs(demo, trace, models), d), models, d),
+        probabilisticEvents, models);
     out.learnedDetector.tight = out.learnedDetector.loose = Evaluation(scored);
     out.learnedDetector.tight.add(truth, events, kTightTolerance, seconds);
     out.learnedDetector.loose.add(truth, events, kLooseTolerance, seconds);

@@ -216,7 +216,15 @@ int main(int argc, char** argv) {
                            &learnedDetector, &fd);
       if (learnDetector) {
         std::cout << "detector learned by leave-one-subject-out over " << subjects.size()
-                  << " people: firing level " << learnedDetector.on << " (macro-F1 " << fd << ")\n";
+                  << " people (macro-F1 " << fd << "): per gesture, its firing level and trigger\n";
+        for (std::size_t k = 0; k < specs.size(); ++k) {
+          if (!specs[k].reported) continue;
+          std::cout << "  " << specs[k].label << " " << specs[k].name << ": "
+                    << (learnedDetector.firesByPosterior(k + 1)
+                            ? std::string("the probabilistic mode's trigger")
+                            : "the detector at " + std::to_string(learnedDetector.on[k + 1]))
+                    << "\n";
+        }
       }
     }
     if (tune) {

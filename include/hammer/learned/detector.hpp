@@ -109,8 +109,12 @@ struct Detector {
   std::vector<bool> posteriorFires;
   /** True if class @p c fires through the probabilistic mode (see posteriorFires). */
   bool firesByPosterior(std::size_t c) const { return c < posteriorFires.size() && posteriorFires[c]; }
-  /** Firing and re-arming levels of the posterior, and the refractory period (frames). */
-  double on = 0.9, off = 0.6;
+  /**
+   * Per class: the firing and re-arming levels of its posterior (class 0,
+   * none, never fires), chosen per gesture on the training people; and the
+   * refractory period (frames) after any event.
+   */
+  std::vector<double> on, off;
   std::size_t refractoryFrames = 15;
   bool empty() const { return classes == 0; }
   /** The posterior over the classes of @p input into @p out. @throws UsageError on a wrong size */
@@ -132,14 +136,19 @@ constexpr std::size_t kSmoothingFrames = 5;
 /** Events from the detector's posterior (see the file comment). */
 class ActionPointTrigger {
  public:
-  /** @param reported per class: whether it fires (class 0, none, never does) */
-  ActionPointTrigger(std::vector<bool> reported, double on, double off, std::size_t refractoryFrames);
+  /**
+   * @param reported per class: whether it fires (class 0, none, never does)
+   * @param on, off per class: firing and re-arming levels
+   * @throws UsageError if the sizes differ
+   */
+  ActionPointTrigger(std::vector<bool> reported, std::vector<double> on, std::vector<double> off,
+                     std::size_t refractoryFrames);
   /** One frame. @return the class that fires at this frame, or -1 */
   int update(const std::vector<double>& posterior);
 
  private:
   std::vector<bool> reported_;
-  double on_, off_;
+  std::vector<double> on_, off_;
   std::size_t refractory_;
   std::vector<bool> armed_;
   std::vector<double> peak_;  // the highest posterior since it reached the level; -1 below it

@@ -22,8 +22,8 @@
  *     transitions <stay> <next> <skip> <restart>
  *     state mean <D numbers> variance <D numbers>      (K lines)
  *     end
- *     detector classes C inputs D on <level> off <level> refractory <frames>     (version 2, optional)
- *     class <c> bias <b> fires detector|posterior weights <D numbers>             (C lines)
+ *     detector classes C inputs D refractory <frames>                  (version 2, optional)
+ *     class <c> bias <b> on <level> off <level> fires detector|posterior weights <D numbers>   (C lines)
  *     end
  *
  * Thread safety: the types are plain values; the functions share nothing.
