@@ -220,19 +220,24 @@ int main(int argc, char** argv) {
         for (std::size_t k = 0; k < specs.size(); ++k) {
           if (!specs[k].reported) continue;
           std::cout << "  " << specs[k].label << " " << specs[k].name << ": "
-                    << (learnedDetector.firesByPosterior(k + 1)
-                            ? std::string("the probabilistic mode's trigger")
-                            : "the detector at " + std::to_string(learnedDetector.on[k + 1]))
-                    << "\n";
+                    << (learnedDetector.firesByPosterior(k + 1) ? "the probabilistic mode's trigger"
+                                                                : "the detector at level ");
+          if (!learnedDetector.firesByPosterior(k + 1)) std::cout << learnedDetector.on[k + 1];
+          std::cout << "\n";
         }
       }
+    }
+    // The detector's gestures that fire through the posterior were judged
+    // with the probabilistic parameters of the same inner cross-validation,
+    // so a detector brings them along even without --tune.
+    if (tune || learnDetector) {
+      options.decision.temperature = probabilistic.temperature;
+      options.decision.posteriorOn = probabilistic.on;
+      options.decision.posteriorOff = probabilistic.off;
     }
     if (tune) {
       options.decision.additiveOn = additive.on;
       options.decision.additiveOff = additive.off;
-      options.decision.temperature = probabilistic.temperature;
-      options.decision.posteriorOn = probabilistic.on;
-      options.decision.posteriorOff = probabilistic.off;
       std::cout << "tuned by leave-one-subject-out: additive on " << additive.on << " (macro-F1 " << fa
                 << "), probabilistic temperature " << probabilistic.temperature << ", on " << probabilistic.on
                 << " (macro-F1 " << fp << ")\n";
@@ -243,8 +248,11 @@ int main(int argc, char** argv) {
                               std::to_string(HAMMER_VERSION_MINOR) + "." +
                               std::to_string(HAMMER_VERSION_PATCH) + " from " + std::to_string(demos.size()) +
                               " recordings");
-    models.comments.push_back(tune ? "decision parameters chosen by leave-one-subject-out over them"
-                                   : "decision parameters: the defaults (docs/learning.md)");
+    models.comments.push_back(
+        tune            ? "decision parameters chosen by leave-one-subject-out over them"
+        : learnDetector ? "probabilistic decision parameters chosen by leave-one-subject-out over them "
+                          "(with the detector); additive: the defaults (docs/learning.md)"
+                        : "decision parameters: the defaults (docs/learning.md)");
     if (learnDetector)
       models.comments.push_back("detector learned by leave-one-subject-out over " +
                                 std::to_string(subjects.size()) + " people");
