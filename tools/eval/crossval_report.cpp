@@ -148,12 +148,13 @@ void writeSet(std::ostream& out, const CrossValidation& cv, const std::string& t
   }
 }
 
-// The detector's choice per gesture class: its firing level, or null when it fires by the posterior.
+// The detector's choice per gesture class: its firing level, or null when it
+// fires by the posterior or never (a distractor).
 std::string jsonLevels(const SubjectResult& r) {
   std::string s = "[";
   for (std::size_t c = 1; c < r.detectorOn.size(); ++c) {
     const bool p = c < r.detectorByPosterior.size() && r.detectorByPosterior[c];
-    s += (c > 1 ? ", " : "") + (p ? std::string("null") : num(r.detectorOn[c]));
+    s += (c > 1 ? ", " : "") + (p || r.detectorOn[c] >= 1.0 ? std::string("null") : num(r.detectorOn[c]));
   }
   return s + "]";
 }
