@@ -34,11 +34,14 @@ void usage(std::ostream& out) {
          "  --svg-recording NAME  draw the recording whose path ends with NAME instead\n"
          "  --threads N       recordings (or folds) evaluated in parallel (default 1; results do not "
          "change)\n"
-         "  --models FILE     also run the learned pairs of FILE (hammer-train), additive and probabilistic\n"
+         "  --models FILE     also run the learned pairs of FILE (hammer-train), additive and "
+         "probabilistic,\n"
+         "                    and its action-point detector when the file has one\n"
          "  --cross-validate subject\n"
-         "                    leave-one-subject-out (PRECOG: person): each fold learns pairs and chooses\n"
-         "                    decision parameters on the other subjects only; reports per fold and pooled\n"
-         "                    figures, hand-built baseline beside learned additive and probabilistic\n"
+         "                    leave-one-subject-out (PRECOG: person): each fold learns pairs, their\n"
+         "                    detector and the decision parameters on the other subjects only; reports per\n"
+         "                    fold and pooled figures, hand-built baseline beside learned additive,\n"
+         "                    probabilistic and learned + detector\n"
          "exit status: 0 if a recording was evaluated, 1 if none was or a file could not be written,\n"
          "             2 on a usage error\n";
 }
