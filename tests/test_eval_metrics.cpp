@@ -1,6 +1,7 @@
 // The metrics of hammer-eval on small hand-made label files and event lists
 // whose answers are worked out by hand in the comments; and the handling of
-// bad input files. Every recording here is synthetic, written by the test.
+// bad input files; the labels and event combination of the learned
+// detector. Every recording here is synthetic, written by the test.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "learned_eval.hpp"
 #include "metrics.hpp"
 #include "report.hpp"
 
@@ -297,4 +299,50 @@ TEST_F(BadInputs, AMissingPathIsSkipped) {
   EXPECT_FALSE(r.hasMsrc12());
   ASSERT_EQ(r.skipped.size(), 1u);
   EXPECT_NE(r.skipped[0].reason.find("no such file"), std::string::npos);
+}
+
+// The detector's training labels and the combination of the two triggers
+// (learned_eval.hpp), on a made-up demonstration of 60 frames.
+TEST(LearnedEval, DetectorClassesAroundTheActionPoint) {
+  learned::Demonstration demo;
+  demo.format = learned::DemonstrationFormat::Msrc12;
+  demo.features.assign(60, std::vector<double>(1, 0.0));
+  demo.instances.push_back({8, 0, 30, 35});
+  learned::ModelSet models;
+  models.gestures.resize(2);
+  models.gestures[0].label = 4;
+  models.gestures[1].label = 8;
+  const std::vector<int> c = detectorClasses(demo, models);
+  ASSERT_EQ(c.size(), 60u);
+  // G8 is class 2; its frames sit kTriggerDelay (3) frames before the
+  // action point, +-3: 24..30.
+  for (std::size_t f = 24; f <= 30; ++f) EXPECT_EQ(c[f], 2) << f;
+  // Within 10 frames of the action point but not the gesture's: left out.
+  EXPECT_EQ(c[23], -1);
+  EXPECT_EQ(c[20], -1);
+  EXPECT_EQ(c[31], -1);
+  EXPECT_EQ(c[40], -1);
+  // Farther: none.
+  EXPECT_EQ(c[19], 0);
+  EXPECT_EQ(c[41], 0);
+  EXPECT_EQ(c[0], 0);
+}
+
+TEST(LearnedEval, CombinedEventsTakeEachGestureFromItsTrigger) {
+  learned::ModelSet models;
+  models.gestures.resize(2);
+  models.gestures[0].label = 4;
+  models.gestures[1].label = 8;
+  models.detector.classes = 3;
+  models.detector.posteriorFires = {false, true, false};  // G4 by the posterior, G8 by the detector
+  const std::vector<Event> detector = {event(10, 4), event(20, 8)};
+  const std::vector<Event> posterior = {event(5, 4), event(25, 8), event(30, 4)};
+  const std::vector<Event> c = combinedEvents(detector, posterior, models);
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_EQ(c[0].frame, 5u);
+  EXPECT_EQ(c[0].gesture, 4);
+  EXPECT_EQ(c[1].frame, 20u);
+  EXPECT_EQ(c[1].gesture, 8);
+  EXPECT_EQ(c[2].frame, 30u);
+  EXPECT_EQ(c[2].gesture, 4);
 }
