@@ -49,6 +49,12 @@ const std::vector<std::exception_ptr>& StepRunner::run(const Schedule& schedule,
     if (attentionError_) errors_.push_back(attentionError_);
   }
   if (schedule.readsPreviousConfidences()) previous_.assign(confidences_.begin(), confidences_.end());
+  // Where the step's values are, once for all typed pairs (each then binds
+  // an aspect with one load and a type check).
+  if (typedPairs_) {
+    ViewAccess::addresses(*step.current, currentValues_);
+    if (step.target) ViewAccess::addresses(*step.target, targetValues_);
+  }
   for (std::size_t level = 0; level < schedule.levels().size(); ++level) runLevel(schedule, level, step);
   collect(schedule);
   skipped_ = skippedCount_.exchange(0, std::memory_order_relaxed);
@@ -221,14 +227,17 @@ inline void StepRunner::predict(const PairSpec& pair, PairRun& run, const StepIn
 }
 
 // A TypedPair's step, the same three stages on arrays of addresses: bind
-// (a lookup and a type check per aspect), confidence, inverse, forward.
+// (one load and a type check per aspect, from the step's table of
+// addresses), confidence, inverse, forward.
 namespace {
-inline void bindTyped(const std::vector<TypedSlot>& slots, const Dictionary& source, const void** out) {
+inline void bindTyped(const std::vector<TypedSlot>& slots, const std::vector<ValueAddress>& values,
+                      const Dictionary& source, const void** out) {
   for (std::size_t k = 0; k < slots.size(); ++k) {
     const TypedSlot& slot = slots[k];
-    const void* value = ViewAccess::valueIf(source, slot.key.id(), *slot.type);
+    const std::uint32_t id = slot.key.id();
+    const ValueAddress* value = id < values.size() ? &values[id] : nullptr;
     // Missing, of another type, or not cached: the full check names the problem.
-    out[k] = value != nullptr ? value : slot.get(source, slot.key);
+    out[k] = value != nullptr && value->type == slot.type ? value->data : slot.get(source, slot.key);
   }
 }
 }  // namespace
@@ -236,19 +245,19 @@ inline void bindTyped(const std::vector<TypedSlot>& slots, const Dictionary& sou
 void StepRunner::runTyped(const PairSpec& pair, TypedRun& run, const StepInput& step,
                           ModelError::Stage& stage) {
   TypedPair& model = *pair.typed;
-  const std::size_t size = model.aspects_.size();
-  bindTyped(model.aspects_, *step.current, run.current.data());
-  const StateView current(run.current.data(), size);
+  const std::size_t size = run.size;
+  bindTyped(run.aspects, currentValues_, *step.current, run.current());
+  const StateView current(run.current(), size);
   if (run.pending) {
     stage = ModelError::Stage::Confidence;
     run.pending = false;
-    addDelta(pair, model.confidence(current, StateView(run.predicted.data(), size)), step);
+    addDelta(pair, model.confidence(current, StateView(run.predicted(), size)), step);
   }
   stage = ModelError::Stage::Input;
   const StateView* target = nullptr;
-  StateView targetView(run.target.data(), size);
+  StateView targetView(run.target(), size);
   if (step.target) {
-    bindTyped(model.aspects_, *step.target, run.target.data());
+    bindTyped(run.aspects, targetValues_, *step.target, run.target());
     target = &targetView;
   }
   // Dependencies ran in an earlier level: their confidences include this
@@ -258,29 +267,32 @@ void StepRunner::runTyped(const PairSpec& pair, TypedRun& run, const StepInput& 
   for (std::size_t d = 0; d < pair.dependencies.size(); ++d)
     run.dependencies[d] = dependencyValues[pair.dependencies[d]];
   stage = ModelError::Stage::Inverse;
-  const CommandBuffer commands(run.commandOut.data());
+  const CommandBuffer commands(run.commandOut());
   model.inverse(current, target, DependencyView(run.dependencies.data(), run.dependencies.size()), commands);
   stage = ModelError::Stage::Forward;
-  model.forward(current, commands, StateBuffer(run.predictionOut.data()));
+  model.forward(current, commands, StateBuffer(run.predictionOut()));
   run.pending = true;
 }
 
 std::unique_ptr<StepRunner::TypedRun> StepRunner::makeTypedRun(const TypedPair& pair) {
   std::unique_ptr<TypedRun> run(new TypedRun);
+  // The runner's own copy of the declarations, next to the arrays it fills
+  // (the model's copy sits wherever the model was allocated).
+  run->aspects = pair.aspects_;
   const std::size_t size = pair.aspects_.size();
-  run->current.assign(size, nullptr);
-  run->target.assign(size, nullptr);
+  run->size = size;
   // Every slot is stored once, here: later writes go through the addresses
   // and never add a slot, so the addresses stay valid.
   for (const TypedSlot& slot : pair.aspects_) slot.prepare(run->prediction, slot.key);
   for (const TypedSlot& slot : pair.commands_) slot.prepare(run->commands, slot.key);
+  run->in.assign(3 * size, nullptr);
   for (const TypedSlot& slot : pair.aspects_) {
     const void* value = slot.get(run->prediction, slot.key);
-    run->predicted.push_back(value);
-    run->predictionOut.push_back(const_cast<void*>(value));  // the runner owns prediction
+    run->in[2 * size + run->out.size()] = value;
+    run->out.push_back(const_cast<void*>(value));  // the runner owns prediction
   }
   for (const TypedSlot& slot : pair.commands_)
-    run->commandOut.push_back(const_cast<void*>(slot.get(run->commands, slot.key)));
+    run->out.push_back(const_cast<void*>(slot.get(run->commands, slot.key)));
   return run;
 }
 
@@ -401,6 +413,7 @@ void StepRunner::adopt(const Schedule& schedule) {
     PairRun& run = runs[p];
     run.index = pair.index;
     if (pair.typed) {
+      typedPairs_ = true;
       run.typed = makeTypedRun(*pair.typed);
       run.typed->dependencies.assign(pair.dependencies.size(), 0.0);
       continue;

@@ -120,15 +120,22 @@ class StepRunner {
    * the buffers its commands and predictions are written into in place.
    */
   struct TypedRun {
-    std::vector<const void*> current;    // this step's State, one address per subscription
-    std::vector<const void*> target;     // this step's target likewise
-    std::vector<const void*> predicted;  // into prediction, same order
-    std::vector<void*> predictionOut;    // the same addresses, writable
-    std::vector<void*> commandOut;       // into commands, one per declared command
-    State prediction;                    // owned by the runner, never handed out
-    Signals commands;                    // likewise
-    std::vector<double> dependencies;    // same order as PairSpec::dependencies
-    bool pending = false;                // prediction holds a prediction for this step
+    // What every step touches comes first, in two blocks of addresses, so
+    // that a pair's step reads few cache lines.
+    bool pending = false;              // prediction holds a prediction for this step
+    std::size_t size = 0;              // subscriptions
+    std::vector<const void*> in;       // current | target | predicted, size each
+    std::vector<void*> out;            // prediction (same addresses as predicted) | commands
+    std::vector<double> dependencies;  // same order as PairSpec::dependencies
+    std::vector<TypedSlot> aspects;    // the pair's subscriptions as declared
+    State prediction;                  // owned by the runner, never handed out
+    Signals commands;                  // likewise
+
+    const void** current() { return in.data(); }
+    const void** target() { return in.data() + size; }
+    const void** predicted() { return in.data() + 2 * size; }
+    void** predictionOut() { return out.data(); }
+    void** commandOut() { return out.data() + size; }
   };
 
   /** What a pair carries from one step to the next. */
@@ -186,6 +193,10 @@ class StepRunner {
   // make the next small step look big enough to dispatch again).
   std::atomic<std::uint64_t> levelWork_{0};
   std::atomic<std::size_t> failures_{0};  // pairs that failed in this step
+  // For typed pairs (typedPairs_): where this step's values are, by aspect id.
+  bool typedPairs_ = false;
+  std::vector<ValueAddress> currentValues_;
+  std::vector<ValueAddress> targetValues_;
   std::vector<std::exception_ptr> errors_;
   ForkJoinPool pool_;
   Lanes lanes_;  // for the blocking units, started when a schedule has some
