@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <utility>
 
@@ -231,14 +232,27 @@ inline void StepRunner::predict(const PairSpec& pair, PairRun& run, const StepIn
 // addresses), confidence, inverse, forward.
 namespace {
 inline void bindTyped(const std::vector<TypedSlot>& slots, const std::vector<ValueAddress>& values,
-                      const Dictionary& source, const void** out) {
-  for (std::size_t k = 0; k < slots.size(); ++k) {
-    const TypedSlot& slot = slots[k];
+                      const Dictionary& source, unsigned char* out) {
+  for (const TypedSlot& slot : slots) {
     const std::uint32_t id = slot.key.id();
     const ValueAddress* value = id < values.size() ? &values[id] : nullptr;
     // Missing, of another type, or not cached: the full check names the problem.
-    out[k] = value != nullptr && value->type == slot.type ? value->data : slot.get(source, slot.key);
+    const void* at = value != nullptr && value->type == slot.type ? value->data : slot.get(source, slot.key);
+    if (slot.size == sizeof(double))
+      std::memcpy(out + slot.offset, at, sizeof(double));  // the common case, one load and one store
+    else if (slot.size != 0)
+      std::memcpy(out + slot.offset, at, slot.size);
+    else
+      std::memcpy(out + slot.offset, &at, sizeof at);
   }
+}
+
+/** Bytes a list of slots takes in a buffer, rounded up to whole chunks of @p chunk. */
+std::size_t slotBytes(const std::vector<TypedSlot>& slots, std::size_t chunk) {
+  if (slots.empty()) return 0;
+  const TypedSlot& last = slots.back();
+  const std::size_t end = last.offset + (last.size != 0 ? last.size : sizeof(void*));
+  return (end + chunk - 1) / chunk * chunk;
 }
 }  // namespace
 
@@ -267,32 +281,41 @@ void StepRunner::runTyped(const PairSpec& pair, TypedRun& run, const StepInput& 
   for (std::size_t d = 0; d < pair.dependencies.size(); ++d)
     run.dependencies[d] = dependencyValues[pair.dependencies[d]];
   stage = ModelError::Stage::Inverse;
-  const CommandBuffer commands(run.commandOut());
+  const CommandBuffer commands(run.commands());
   model.inverse(current, target, DependencyView(run.dependencies.data(), run.dependencies.size()), commands);
   stage = ModelError::Stage::Forward;
-  model.forward(current, commands, StateBuffer(run.predictionOut()));
+  model.forward(current, commands, StateBuffer(run.predicted()));
   run.pending = true;
 }
 
 std::unique_ptr<StepRunner::TypedRun> StepRunner::makeTypedRun(const TypedPair& pair) {
   std::unique_ptr<TypedRun> run(new TypedRun);
-  // The runner's own copy of the declarations, next to the arrays it fills
+  // The runner's own copy of the declarations, next to the block it fills
   // (the model's copy sits wherever the model was allocated).
   run->aspects = pair.aspects_;
-  const std::size_t size = pair.aspects_.size();
-  run->size = size;
-  // Every slot is stored once, here: later writes go through the addresses
-  // and never add a slot, so the addresses stay valid.
-  for (const TypedSlot& slot : pair.aspects_) slot.prepare(run->prediction, slot.key);
-  for (const TypedSlot& slot : pair.commands_) slot.prepare(run->commands, slot.key);
-  run->in.assign(3 * size, nullptr);
-  for (const TypedSlot& slot : pair.aspects_) {
-    const void* value = slot.get(run->prediction, slot.key);
-    run->in[2 * size + run->out.size()] = value;
-    run->out.push_back(const_cast<void*>(value));  // the runner owns prediction
-  }
-  for (const TypedSlot& slot : pair.commands_)
-    run->out.push_back(const_cast<void*>(slot.get(run->commands, slot.key)));
+  run->size = pair.aspects_.size();
+  const std::size_t chunk = sizeof(TypedRun::Chunk);
+  run->aspectBytes = slotBytes(pair.aspects_, chunk);
+  const std::size_t total = 3 * run->aspectBytes + slotBytes(pair.commands_, chunk);
+  run->block.resize(total / chunk + 1);
+  // Small values are objects of the block from now on; larger ones are
+  // stored once in the held dictionaries (later writes go through their
+  // addresses and never add a slot, so the addresses stay valid).
+  const auto place = [](const std::vector<TypedSlot>& slots, unsigned char* region, Dictionary* holder) {
+    for (const TypedSlot& slot : slots) {
+      if (slot.size != 0) {
+        slot.construct(region + slot.offset);
+      } else if (holder != nullptr) {
+        slot.prepare(*holder, slot.key);
+        const void* at = slot.get(*holder, slot.key);
+        std::memcpy(region + slot.offset, &at, sizeof at);
+      }
+    }
+  };
+  place(pair.aspects_, run->current(), nullptr);
+  place(pair.aspects_, run->target(), nullptr);
+  place(pair.aspects_, run->predicted(), &run->heldPrediction);
+  place(pair.commands_, run->commands(), &run->heldCommands);
   return run;
 }
 

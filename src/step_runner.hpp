@@ -120,22 +120,26 @@ class StepRunner {
    * the buffers its commands and predictions are written into in place.
    */
   struct TypedRun {
-    // What every step touches comes first, in two blocks of addresses, so
-    // that a pair's step reads few cache lines.
-    bool pending = false;              // prediction holds a prediction for this step
+    // What every step touches comes first: one block holding the pair's
+    // views, its prediction and its commands, so that a step reads few
+    // cache lines. Small values sit in the block; others are held by
+    // heldPrediction and heldCommands and the block holds their addresses.
+    struct alignas(std::max_align_t) Chunk {
+      unsigned char bytes[alignof(std::max_align_t)];
+    };
+    bool pending = false;              // predicted() holds a prediction for this step
     std::size_t size = 0;              // subscriptions
-    std::vector<const void*> in;       // current | target | predicted, size each
-    std::vector<void*> out;            // prediction (same addresses as predicted) | commands
+    std::size_t aspectBytes = 0;       // of each of current, target and predicted
+    std::vector<Chunk> block;          // current | target | predicted | commands
     std::vector<double> dependencies;  // same order as PairSpec::dependencies
     std::vector<TypedSlot> aspects;    // the pair's subscriptions as declared
-    State prediction;                  // owned by the runner, never handed out
-    Signals commands;                  // likewise
+    State heldPrediction;              // owned by the runner, never handed out
+    Signals heldCommands;              // likewise
 
-    const void** current() { return in.data(); }
-    const void** target() { return in.data() + size; }
-    const void** predicted() { return in.data() + 2 * size; }
-    void** predictionOut() { return out.data(); }
-    void** commandOut() { return out.data() + size; }
+    unsigned char* current() { return block.front().bytes; }
+    unsigned char* target() { return current() + aspectBytes; }
+    unsigned char* predicted() { return current() + 2 * aspectBytes; }
+    unsigned char* commands() { return current() + 3 * aspectBytes; }
   };
 
   /** What a pair carries from one step to the next. */

@@ -21,13 +21,17 @@ TypedPair::TypedPair(const std::string& name, const StringVector& dependencies)
 TypedPair::~TypedPair() = default;
 
 void TypedPair::declare(std::vector<detail::TypedSlot>& slots, StringVector& names, const std::string& name,
-                        const std::type_info& type,
-                        const void* (*get)(const detail::Dictionary&, const AspectKey&),
-                        void (*prepare)(detail::Dictionary&, const AspectKey&), const char* what) {
+                        detail::TypedSlot slot, std::size_t align, const char* what) {
   if (name.empty()) throw RegistrationError(name_, std::string("an empty name in its ") + what);
   for (const std::string& held : names)
     if (held == name) throw RegistrationError(name_, "'" + name + "' appears twice in its " + what);
-  slots.push_back(detail::TypedSlot{AspectKey(name), &type, get, prepare});
+  std::size_t end = 0;
+  if (!slots.empty()) {
+    const detail::TypedSlot& last = slots.back();
+    end = last.offset + (last.size != 0 ? last.size : sizeof(void*));
+  }
+  slot.offset = (end + align - 1) / align * align;
+  slots.push_back(slot);
   names.push_back(name);
 }
 

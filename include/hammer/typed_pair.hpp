@@ -9,7 +9,9 @@
 #include <boost/shared_ptr.hpp>
 #include <cstddef>
 #include <cstdint>
+#include <new>
 #include <string>
+#include <type_traits>
 #include <typeinfo>
 #include <vector>
 
@@ -23,21 +25,43 @@ namespace detail {
 class StepRunner;
 class Registry;
 
+/**
+ * Whether a TypedPair's buffers hold values of T themselves (copied from
+ * the step's State each step: small trivially copyable types such as
+ * double) or the address of a value held elsewhere (anything else).
+ */
+template <class T>
+struct TypedInline : std::integral_constant<bool, std::is_trivially_copyable<T>::value && sizeof(T) <= 16 &&
+                                                      alignof(T) <= alignof(std::max_align_t)> {};
+
 /** What a typed pair declared about one aspect or command (internal). */
 struct TypedSlot {
   AspectKey key;
   const std::type_info* type;
-  // The value of key in a dictionary, with the dictionary's full checks
-  // (MissingAspectError, AspectTypeError naming both types): the slow path.
   const void* (*get)(const Dictionary& from, const AspectKey& key);
-  // Stores a default-constructed value, so that the buffer has its slot.
   void (*prepare)(Dictionary& into, const AspectKey& key);
+  void (*construct)(void* at);  // a T() in a buffer, if inline
+  std::size_t offset;           // of the value, or of its address, in the pair's buffers
+  std::size_t size;             // bytes of the value if inline, else 0
 };
 
 template <class T>
 struct TypedSlotOf {
   static const void* get(const Dictionary& from, const AspectKey& key) { return &from.get<T>(key); }
   static void prepare(Dictionary& into, const AspectKey& key) { into.put<T>(key, T()); }
+  static void construct(void* at) { new (at) T(); }
+};
+
+/** Reads and writes one slot of a TypedPair's buffer (internal). */
+template <class T, bool Inline = TypedInline<T>::value>
+struct TypedAccess {
+  static const T& read(const unsigned char* at) { return *std::launder(reinterpret_cast<const T*>(at)); }
+  static T& write(unsigned char* at) { return *std::launder(reinterpret_cast<T*>(at)); }
+};
+template <class T>
+struct TypedAccess<T, false> {
+  static const T& read(const unsigned char* at) { return **reinterpret_cast<const T* const*>(at); }
+  static T& write(unsigned char* at) { return **reinterpret_cast<T* const*>(at); }
 };
 }  // namespace detail
 
@@ -51,8 +75,11 @@ class Aspect {
 
  private:
   friend class TypedPair;
-  explicit Aspect(std::size_t index) : index_(index) {}
+  friend class StateView;
+  friend class StateBuffer;
+  Aspect(std::size_t index, std::size_t offset) : index_(index), offset_(offset) {}
   std::size_t index_ = 0;
+  std::size_t offset_ = 0;
 };
 
 /** A typed handle to one command a TypedPair's inverse model sends its forward model. */
@@ -64,27 +91,31 @@ class Command {
 
  private:
   friend class TypedPair;
-  explicit Command(std::size_t index) : index_(index) {}
+  friend class CommandBuffer;
+  Command(std::size_t index, std::size_t offset) : index_(index), offset_(offset) {}
   std::size_t index_ = 0;
+  std::size_t offset_ = 0;
 };
 
 /**
  * One pair's subscribed aspects at one step, read through typed handles:
- * view[x] is one indexed load, the type having been checked when the Core
- * bound the view. Valid only during the call it is passed to.
+ * view[x] is one load at a fixed offset (for small trivially copyable types
+ * the Core copied the value into the pair's buffer when it bound the view,
+ * after checking its type; for others the buffer holds the value's address).
+ * Valid only during the call it is passed to.
  */
 class StateView {
  public:
   template <class T>
   const T& operator[](const Aspect<T>& aspect) const {
-    return *static_cast<const T*>(values_[aspect.index()]);
+    return detail::TypedAccess<T>::read(bytes_ + aspect.offset_);
   }
   std::size_t size() const { return size_; }
 
  private:
   friend class detail::StepRunner;
-  StateView(const void* const* values, std::size_t size) : values_(values), size_(size) {}
-  const void* const* values_;
+  StateView(const unsigned char* bytes, std::size_t size) : bytes_(bytes), size_(size) {}
+  const unsigned char* bytes_;
   std::size_t size_;
 };
 
@@ -93,13 +124,13 @@ class StateBuffer {
  public:
   template <class T>
   T& operator[](const Aspect<T>& aspect) const {
-    return *static_cast<T*>(values_[aspect.index()]);
+    return detail::TypedAccess<T>::write(bytes_ + aspect.offset_);
   }
 
  private:
   friend class detail::StepRunner;
-  explicit StateBuffer(void* const* values) : values_(values) {}
-  void* const* values_;
+  explicit StateBuffer(unsigned char* bytes) : bytes_(bytes) {}
+  unsigned char* bytes_;
 };
 
 /** The commands of one step, written by inverse() and read by forward(). */
@@ -107,13 +138,13 @@ class CommandBuffer {
  public:
   template <class T>
   T& operator[](const Command<T>& command) const {
-    return *static_cast<T*>(values_[command.index()]);
+    return detail::TypedAccess<T>::write(bytes_ + command.offset_);
   }
 
  private:
   friend class detail::StepRunner;
-  explicit CommandBuffer(void* const* values) : values_(values) {}
-  void* const* values_;
+  explicit CommandBuffer(unsigned char* bytes) : bytes_(bytes) {}
+  unsigned char* bytes_;
 };
 
 /** The confidences of a pair's dependencies, in the order of TypedPair::dependencies(). */
@@ -194,16 +225,14 @@ class TypedPair {
   /** Declares a subscribed aspect of type T. @throws RegistrationError if declared twice */
   template <class T>
   Aspect<T> subscribe(const std::string& aspect) {
-    declare(aspects_, subscriptions_, aspect, typeid(T), &detail::TypedSlotOf<T>::get,
-            &detail::TypedSlotOf<T>::prepare, "subscriptions");
-    return Aspect<T>(aspects_.size() - 1);
+    const detail::TypedSlot& slot = declare<T>(aspects_, subscriptions_, aspect, "subscriptions");
+    return Aspect<T>(aspects_.size() - 1, slot.offset);
   }
   /** Declares a command of type T. @throws RegistrationError if declared twice */
   template <class T>
   Command<T> command(const std::string& name) {
-    declare(commands_, commandNames_, name, typeid(T), &detail::TypedSlotOf<T>::get,
-            &detail::TypedSlotOf<T>::prepare, "commands");
-    return Command<T>(commands_.size() - 1);
+    const detail::TypedSlot& slot = declare<T>(commands_, commandNames_, name, "commands");
+    return Command<T>(commands_.size() - 1, slot.offset);
   }
 
   /** The inverse model: writes this step's commands. @p target is null without a target. */
@@ -219,9 +248,23 @@ class TypedPair {
   friend class detail::StepRunner;
   friend class detail::Registry;
 
+  template <class T>
+  const detail::TypedSlot& declare(std::vector<detail::TypedSlot>& slots, StringVector& names,
+                                   const std::string& name, const char* what) {
+    const bool inlined = detail::TypedInline<T>::value;
+    detail::TypedSlot slot{AspectKey(name),
+                           &typeid(T),
+                           &detail::TypedSlotOf<T>::get,
+                           &detail::TypedSlotOf<T>::prepare,
+                           &detail::TypedSlotOf<T>::construct,
+                           0,
+                           inlined ? sizeof(T) : 0};
+    declare(slots, names, name, slot, inlined ? alignof(T) : alignof(void*), what);
+    return slots.back();
+  }
+  /** Checks @p name, places @p slot after the others at an offset aligned to @p align. */
   void declare(std::vector<detail::TypedSlot>& slots, StringVector& names, const std::string& name,
-               const std::type_info& type, const void* (*get)(const detail::Dictionary&, const AspectKey&),
-               void (*prepare)(detail::Dictionary&, const AspectKey&), const char* what);
+               detail::TypedSlot slot, std::size_t align, const char* what);
 
   std::string name_;
   StringVector subscriptions_;
