@@ -275,20 +275,6 @@ void Dictionary::rebuildIndex() {
   for (std::size_t i = 0; i < slots_.size(); ++i) index_[slots_[i].id] = static_cast<std::int32_t>(i);
 }
 
-void Dictionary::addresses(std::vector<ValueAddress>& out) const {
-  if (out.size() < index_.size()) out.resize(index_.size());
-  const std::vector<Slot>& slots = storage();
-  for (std::size_t id = 0; id < out.size(); ++id) {
-    const std::int32_t pos = id < index_.size() ? index_[id] : -1;
-    if (pos < 0) {
-      out[id] = ValueAddress();
-      continue;
-    }
-    const Slot& slot = slots[static_cast<std::size_t>(pos)];
-    out[id] = ValueAddress{slot.data != nullptr ? slot.type : nullptr, slot.data};
-  }
-}
-
 std::uint32_t Dictionary::bindView(const Dictionary& source, const std::vector<std::uint32_t>& ids) {
   const Dictionary* base = source.base_ != nullptr ? source.base_ : &source;
   // The Core rebinds each of its views to the same ids every step. When the

@@ -53,8 +53,8 @@ const std::vector<std::exception_ptr>& StepRunner::run(const Schedule& schedule,
   // Where the step's values are, once for all typed pairs (each then binds
   // an aspect with one load and a type check).
   if (typedPairs_) {
-    ViewAccess::addresses(*step.current, currentValues_);
-    if (step.target) ViewAccess::addresses(*step.target, targetValues_);
+    fillTable(*step.current, currentTable_);
+    if (step.target) fillTable(*step.target, targetTable_);
   }
   for (std::size_t level = 0; level < schedule.levels().size(); ++level) runLevel(schedule, level, step);
   collect(schedule);
@@ -227,26 +227,7 @@ inline void StepRunner::predict(const PairSpec& pair, PairRun& run, const StepIn
   run.prediction = std::move(prediction);
 }
 
-// A TypedPair's step, the same three stages on arrays of addresses: bind
-// (one load and a type check per aspect, from the step's table of
-// addresses), confidence, inverse, forward.
 namespace {
-inline void bindTyped(const std::vector<TypedSlot>& slots, const std::vector<ValueAddress>& values,
-                      const Dictionary& source, unsigned char* out) {
-  for (const TypedSlot& slot : slots) {
-    const std::uint32_t id = slot.key.id();
-    const ValueAddress* value = id < values.size() ? &values[id] : nullptr;
-    // Missing, of another type, or not cached: the full check names the problem.
-    const void* at = value != nullptr && value->type == slot.type ? value->data : slot.get(source, slot.key);
-    if (slot.size == sizeof(double))
-      std::memcpy(out + slot.offset, at, sizeof(double));  // the common case, one load and one store
-    else if (slot.size != 0)
-      std::memcpy(out + slot.offset, at, slot.size);
-    else
-      std::memcpy(out + slot.offset, &at, sizeof at);
-  }
-}
-
 /** Bytes a list of slots takes in a buffer, rounded up to whole chunks of @p chunk. */
 std::size_t slotBytes(const std::vector<TypedSlot>& slots, std::size_t chunk) {
   if (slots.empty()) return 0;
@@ -256,22 +237,62 @@ std::size_t slotBytes(const std::vector<TypedSlot>& slots, std::size_t chunk) {
 }
 }  // namespace
 
+// Copies each entry's value of @p source into @p table (or its address, for
+// a value too large to copy), after checking its type.
+void StepRunner::fillTable(const Dictionary& source, TypedTable& table) const {
+  unsigned char* out = table.bytes.front().bytes;
+  table.anyBad = false;
+  for (std::size_t i = 0; i < sharedSlots_.size(); ++i) {
+    const TypedSlot& slot = sharedSlots_[i];
+    const void* at = ViewAccess::valueIf(source, slot.key.id(), *slot.type);
+    if (at == nullptr) {
+      // Not cached as this exact type: the full check decides. A pair that
+      // reads the entry reports the error (checkTyped()).
+      try {
+        at = slot.get(source, slot.key);
+      } catch (const std::exception&) {
+        at = nullptr;
+      }
+    }
+    table.bad[i] = at == nullptr;
+    if (at == nullptr) {
+      table.anyBad = true;
+    } else if (slot.size == sizeof(double)) {
+      std::memcpy(out + slot.offset, at, sizeof(double));  // the common case, one load and one store
+    } else if (slot.size != 0) {
+      std::memcpy(out + slot.offset, at, slot.size);
+    } else {
+      std::memcpy(out + slot.offset, &at, sizeof at);
+    }
+  }
+}
+
+// Throws, for the pair, the error of the first of its entries that the
+// step's State lacks or holds as another type.
+void StepRunner::checkTyped(const TypedRun& run, const TypedTable& table, const Dictionary& source) const {
+  for (std::uint32_t entry : run.shared)
+    if (table.bad[entry] != 0) sharedSlots_[entry].get(source, sharedSlots_[entry].key);
+}
+
+// A TypedPair's step, the same three stages on the runner's tables:
+// confidence, inverse, forward. Binding is done: the step's values were
+// checked and copied once for all typed pairs.
 void StepRunner::runTyped(const PairSpec& pair, TypedRun& run, const StepInput& step,
                           ModelError::Stage& stage) {
   TypedPair& model = *pair.typed;
   const std::size_t size = run.size;
-  bindTyped(run.aspects, currentValues_, *step.current, run.current());
-  const StateView current(run.current(), size);
+  if (currentTable_.anyBad) checkTyped(run, currentTable_, *step.current);
+  const StateView current(currentTable_.data(), run.offsets(), size);
   if (run.pending) {
     stage = ModelError::Stage::Confidence;
     run.pending = false;
-    addDelta(pair, model.confidence(current, StateView(run.predicted(), size)), step);
+    addDelta(pair, model.confidence(current, StateView(run.predicted(), run.offsets() + size, size)), step);
   }
   stage = ModelError::Stage::Input;
   const StateView* target = nullptr;
-  StateView targetView(run.target(), size);
+  const StateView targetView(targetTable_.data(), run.offsets(), size);
   if (step.target) {
-    bindTyped(run.aspects, targetValues_, *step.target, run.target());
+    if (targetTable_.anyBad) checkTyped(run, targetTable_, *step.target);
     target = &targetView;
   }
   // Dependencies ran in an earlier level: their confidences include this
@@ -290,33 +311,62 @@ void StepRunner::runTyped(const PairSpec& pair, TypedRun& run, const StepInput& 
 
 std::unique_ptr<StepRunner::TypedRun> StepRunner::makeTypedRun(const TypedPair& pair) {
   std::unique_ptr<TypedRun> run(new TypedRun);
-  // The runner's own copy of the declarations, next to the block it fills
-  // (the model's copy sits wherever the model was allocated).
-  run->aspects = pair.aspects_;
   run->size = pair.aspects_.size();
-  const std::size_t chunk = sizeof(TypedRun::Chunk);
+  const std::size_t chunk = sizeof(Chunk);
+  // Its entries of the shared tables: one per distinct (aspect, type).
+  for (std::size_t k = 0; k < run->size; ++k) {
+    const TypedSlot& slot = pair.aspects_[k];
+    std::size_t entry = 0;
+    while (entry < sharedSlots_.size() &&
+           (sharedSlots_[entry].key.id() != slot.key.id() || *sharedSlots_[entry].type != *slot.type))
+      ++entry;
+    if (entry == sharedSlots_.size()) {
+      TypedSlot shared = slot;
+      const std::size_t bytes = slot.size != 0 ? slot.size : sizeof(void*);
+      // A multiple of the size is aligned for the type (a size is a multiple of the alignment).
+      const std::size_t align = bytes >= chunk ? chunk : bytes;
+      shared.offset = (sharedBytes_ + align - 1) / align * align;
+      sharedBytes_ = shared.offset + bytes;
+      sharedSlots_.push_back(shared);
+    }
+    run->shared.push_back(static_cast<std::uint32_t>(entry));
+  }
+  run->offsetBytes = (2 * run->size * sizeof(std::uint32_t) + chunk - 1) / chunk * chunk;
   run->aspectBytes = slotBytes(pair.aspects_, chunk);
-  const std::size_t total = 3 * run->aspectBytes + slotBytes(pair.commands_, chunk);
+  const std::size_t total = run->offsetBytes + run->aspectBytes + slotBytes(pair.commands_, chunk);
   run->block.resize(total / chunk + 1);
+  for (std::size_t k = 0; k < run->size; ++k) {
+    run->offsets()[k] = static_cast<std::uint32_t>(sharedSlots_[run->shared[k]].offset);
+    run->offsets()[run->size + k] = static_cast<std::uint32_t>(pair.aspects_[k].offset);
+  }
   // Small values are objects of the block from now on; larger ones are
   // stored once in the held dictionaries (later writes go through their
   // addresses and never add a slot, so the addresses stay valid).
-  const auto place = [](const std::vector<TypedSlot>& slots, unsigned char* region, Dictionary* holder) {
+  const auto place = [](const std::vector<TypedSlot>& slots, unsigned char* region, Dictionary& holder) {
     for (const TypedSlot& slot : slots) {
       if (slot.size != 0) {
         slot.construct(region + slot.offset);
-      } else if (holder != nullptr) {
-        slot.prepare(*holder, slot.key);
-        const void* at = slot.get(*holder, slot.key);
+      } else {
+        slot.prepare(holder, slot.key);
+        const void* at = slot.get(holder, slot.key);
         std::memcpy(region + slot.offset, &at, sizeof at);
       }
     }
   };
-  place(pair.aspects_, run->current(), nullptr);
-  place(pair.aspects_, run->target(), nullptr);
-  place(pair.aspects_, run->predicted(), &run->heldPrediction);
-  place(pair.commands_, run->commands(), &run->heldCommands);
+  place(pair.aspects_, run->predicted(), run->heldPrediction);
+  place(pair.commands_, run->commands(), run->heldCommands);
   return run;
+}
+
+// The shared tables sized for every entry, their small values constructed.
+void StepRunner::sizeTables() {
+  for (TypedTable* table : {&currentTable_, &targetTable_}) {
+    table->bytes.assign(sharedBytes_ / sizeof(Chunk) + 1, Chunk());
+    table->bad.assign(sharedSlots_.size(), 1);
+    table->anyBad = true;
+    for (const TypedSlot& slot : sharedSlots_)
+      if (slot.size != 0) slot.construct(table->bytes.front().bytes + slot.offset);
+  }
 }
 
 // 3. This step's errors, in registration order whatever the thread count.
@@ -410,12 +460,17 @@ void StepRunner::runUnits(const Schedule& schedule, const Unit* units, std::size
     if (i + 1 < end) {
       const PairRun& next = runs_[i + 1];
       const PairSpec& nextPair = schedule.at(i + 1);
-      prefetch(next.current.get());
-      prefetch(next.predicted.get());
-      prefetch(next.prediction.get());
-      prefetch(nextPair.inverse.get());
-      prefetch(nextPair.forward.get());
-      prefetch(next.typed.get());
+      // Never a null address: a prefetch of page 0 costs a page walk each time.
+      if (const TypedRun* typed = next.typed.get()) {
+        prefetch(typed);
+        prefetch(nextPair.typed.get());
+      } else {
+        prefetch(next.current.get());
+        prefetch(next.predicted.get());
+        if (next.prediction) prefetch(next.prediction.get());
+        prefetch(nextPair.inverse.get());
+        prefetch(nextPair.forward.get());
+      }
     }
     runPair(schedule.at(i), runs_[i], step);
   }
@@ -447,6 +502,7 @@ void StepRunner::adopt(const Schedule& schedule) {
       run.dependencyValues.push_back(&run.dependencies[schedule.at(schedule.positionOf(dependency)).name]);
   }
   runs_.swap(runs);
+  if (typedPairs_) sizeTables();
   levelCost_.resize(schedule.levels().size(), 0.0);
   lanes_.reserve(schedule.lanes());
   std::size_t largest = 0;

@@ -115,31 +115,40 @@ class StepRunner {
   const std::exception_ptr& attentionError() const { return attentionError_; }
 
  private:
-  /**
-   * What a TypedPair carries: its views as arrays of value addresses, and
-   * the buffers its commands and predictions are written into in place.
-   */
+  /** A block of memory aligned for any type kept inline. */
+  struct alignas(std::max_align_t) Chunk {
+    unsigned char bytes[alignof(std::max_align_t)];
+  };
+  /** What a TypedPair carries from one step to the next. */
   struct TypedRun {
-    // What every step touches comes first: one block holding the pair's
-    // views, its prediction and its commands, so that a step reads few
-    // cache lines. Small values sit in the block; others are held by
-    // heldPrediction and heldCommands and the block holds their addresses.
-    struct alignas(std::max_align_t) Chunk {
-      unsigned char bytes[alignof(std::max_align_t)];
-    };
-    bool pending = false;              // predicted() holds a prediction for this step
-    std::size_t size = 0;              // subscriptions
-    std::size_t aspectBytes = 0;       // of each of current, target and predicted
-    std::vector<Chunk> block;          // current | target | predicted | commands
-    std::vector<double> dependencies;  // same order as PairSpec::dependencies
-    std::vector<TypedSlot> aspects;    // the pair's subscriptions as declared
-    State heldPrediction;              // owned by the runner, never handed out
-    Signals heldCommands;              // likewise
+    // What every step touches comes first. The pair reads the step's values
+    // from the runner's shared tables; its prediction and commands live in
+    // one block of its own. Small values sit in the block; others are held
+    // by heldPrediction and heldCommands and the block holds their addresses.
+    bool pending = false;               // predicted() holds a prediction for this step
+    std::size_t size = 0;               // subscriptions
+    std::vector<Chunk> block;           // offsets | predicted | commands
+    std::size_t offsetBytes = 0;        // of offsets
+    std::size_t aspectBytes = 0;        // of predicted
+    std::vector<double> dependencies;   // same order as PairSpec::dependencies
+    std::vector<std::uint32_t> shared;  // per subscription: its entry of sharedSlots_
+    State heldPrediction;               // owned by the runner, never handed out
+    Signals heldCommands;               // likewise
 
-    unsigned char* current() { return block.front().bytes; }
-    unsigned char* target() { return current() + aspectBytes; }
-    unsigned char* predicted() { return current() + 2 * aspectBytes; }
-    unsigned char* commands() { return current() + 3 * aspectBytes; }
+    /** Per subscription, the offset of its value in the shared tables, then in predicted(). */
+    std::uint32_t* offsets() { return reinterpret_cast<std::uint32_t*>(block.front().bytes); }
+    unsigned char* predicted() { return block.front().bytes + offsetBytes; }
+    unsigned char* commands() { return predicted() + aspectBytes; }
+  };
+  /**
+   * A table of the step's values for the typed pairs: one entry per distinct
+   * (aspect, type) they subscribe to, filled once a step.
+   */
+  struct TypedTable {
+    std::vector<Chunk> bytes;
+    std::vector<char> bad;  // per entry: missing or of another type this step
+    bool anyBad = false;
+    const unsigned char* data() const { return bytes.front().bytes; }
   };
 
   /** What a pair carries from one step to the next. */
@@ -177,7 +186,10 @@ class StepRunner {
   void runPair(const PairSpec& pair, PairRun& run, const StepInput& step);
   void runTyped(const PairSpec& pair, TypedRun& run, const StepInput& step, ModelError::Stage& stage);
   void addDelta(const PairSpec& pair, double delta, const StepInput& step);
-  static std::unique_ptr<TypedRun> makeTypedRun(const TypedPair& pair);
+  std::unique_ptr<TypedRun> makeTypedRun(const TypedPair& pair);
+  void sizeTables();
+  void fillTable(const Dictionary& source, TypedTable& table) const;
+  void checkTyped(const TypedRun& run, const TypedTable& table, const Dictionary& source) const;
   void bind(const PairSpec& pair, PairRun& run, const StepInput& step);
   void evaluate(const PairSpec& pair, PairRun& run, const StepInput& step);
   void predict(const PairSpec& pair, PairRun& run, const StepInput& step, ModelError::Stage& stage);
@@ -197,10 +209,13 @@ class StepRunner {
   // make the next small step look big enough to dispatch again).
   std::atomic<std::uint64_t> levelWork_{0};
   std::atomic<std::size_t> failures_{0};  // pairs that failed in this step
-  // For typed pairs (typedPairs_): where this step's values are, by aspect id.
+  // For typed pairs (typedPairs_): the distinct (aspect, type) entries
+  // they subscribe to, with their offsets in the tables; the step's values.
   bool typedPairs_ = false;
-  std::vector<ValueAddress> currentValues_;
-  std::vector<ValueAddress> targetValues_;
+  std::vector<TypedSlot> sharedSlots_;
+  std::size_t sharedBytes_ = 0;
+  TypedTable currentTable_;
+  TypedTable targetTable_;
   std::vector<std::exception_ptr> errors_;
   ForkJoinPool pool_;
   Lanes lanes_;  // for the blocking units, started when a schedule has some

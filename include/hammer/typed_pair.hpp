@@ -99,23 +99,26 @@ class Command {
 
 /**
  * One pair's subscribed aspects at one step, read through typed handles:
- * view[x] is one load at a fixed offset (for small trivially copyable types
- * the Core copied the value into the pair's buffer when it bound the view,
- * after checking its type; for others the buffer holds the value's address).
- * Valid only during the call it is passed to.
+ * view[x] is a load at an offset the Core fixed at registration. The Core
+ * fills one table per step for all typed pairs: small trivially copyable
+ * values (double...) are copied into it once, after their type is checked,
+ * and others are reached through their address. Valid only during the
+ * call it is passed to.
  */
 class StateView {
  public:
   template <class T>
   const T& operator[](const Aspect<T>& aspect) const {
-    return detail::TypedAccess<T>::read(bytes_ + aspect.offset_);
+    return detail::TypedAccess<T>::read(bytes_ + offsets_[aspect.index_]);
   }
   std::size_t size() const { return size_; }
 
  private:
   friend class detail::StepRunner;
-  StateView(const unsigned char* bytes, std::size_t size) : bytes_(bytes), size_(size) {}
+  StateView(const unsigned char* bytes, const std::uint32_t* offsets, std::size_t size)
+      : bytes_(bytes), offsets_(offsets), size_(size) {}
   const unsigned char* bytes_;
+  const std::uint32_t* offsets_;  // of each subscription's value in bytes_
   std::size_t size_;
 };
 

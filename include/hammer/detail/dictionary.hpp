@@ -25,12 +25,6 @@ namespace detail {
 struct DictionaryRecycling;
 struct ViewAccess;
 
-/** Where one aspect's value is and its exact type as put() cached it (internal). */
-struct ValueAddress {
-  const std::type_info* type = nullptr;  // null: absent, or not cached (ask get<T>())
-  const void* data = nullptr;
-};
-
 /** Demangled name of a type, e.g. "std::vector<double>". */
 std::string typeName(const std::type_info& type);
 
@@ -211,11 +205,6 @@ class Dictionary {
   void pin(const boost::shared_ptr<const void>& owner) { pin_ = owner; }
   /** True if this dictionary is a view of another one. */
   bool isView() const { return base_ != nullptr; }
-  /**
-   * Fills @p out, indexed by aspect id, with where each value is (ids this
-   * dictionary lacks get a null type). Allocates only when @p out grows.
-   */
-  void addresses(std::vector<ValueAddress>& out) const;
 
   struct Slot {
     Slot(std::uint32_t i, const std::string* n) : id(i), name(n) {}
@@ -380,9 +369,6 @@ struct ViewAccess {
   static const void* valueIf(const Dictionary& dictionary, std::uint32_t id,
                              const std::type_info& type) noexcept {
     return dictionary.valueIf(id, type);
-  }
-  static void addresses(const Dictionary& dictionary, std::vector<ValueAddress>& out) {
-    dictionary.addresses(out);
   }
 };
 
