@@ -93,7 +93,7 @@ target_link_libraries(hammer_ros2
 
 
 add_executable(hammer-ros2 src/main.cpp)
-target_link_libraries(hammer-ros2 PRIVATE hammer_ros2 hammer_build_flags)
+target_link_libraries(hammer-ros2 PRIVATE hammer_ros2 hammer_live_common hammer_build_flags)
 install(TARGETS hammer-ros2 RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # ----------------------------------------------------------------------- tests

@@ -142,6 +142,13 @@ if(TARGET hammer-live)
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/live_python_sender.sh $<TARGET_FILE:hammer-live>
       ${PROJECT_SOURCE_DIR}/tools/live/udp_sender.py ${PROJECT_SOURCE_DIR}/examples/data/macarena_synthetic.csv)
   set_tests_properties(live_python_sender PROPERTIES LABELS live SKIP_RETURN_CODE 77)
+  # hammer-live --models against hammer-eval's code on a held-out MSRC-12 subject.
+  if(TARGET hammer_gestures)
+    hammer_add_test(test_live_gestures SOURCES test_live_gestures.cpp LIBS hammer_gestures LABELS "live;data")
+    target_compile_definitions(test_live_gestures PRIVATE HAMMER_LIVE="$<TARGET_FILE:hammer-live>"
+      HAMMER_TRAIN="$<TARGET_FILE:hammer-train>")
+    add_dependencies(test_live_gestures hammer-live hammer-train)
+  endif()
 endif()
 
 # ------------------------------------------------------------ --help

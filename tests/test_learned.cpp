@@ -11,6 +11,7 @@
 #include <hammer/learned/model_file.hpp>
 #include <hammer/learned/pairs.hpp>
 #include <hammer/learned/posterior.hpp>
+#include <hammer/learned/recogniser.hpp>
 #include <hammer/learned/training.hpp>
 #include <hammer/skeleton/features.hpp>
 #include <hammer/skeleton/writer.hpp>
@@ -361,4 +362,63 @@ TEST(Training, FromLabelledCsvRecordingsToAPairThatGeneralisesAcrossBodySizes) {
       EXPECT_GT(progress[1], 0.5);
     }
   }
+}
+
+TEST(GestureRecogniser, DetectsEachRaiseOnceOnAStreamAndIgnoresFramesWithoutTheJoints) {
+  const std::string dir = ::testing::TempDir();
+  writeRaises(dir + "/raise_tall.csv", 1.1, 15);
+  writeRaises(dir + "/raise_short.csv", 0.85, 25);
+  TrainOptions options;
+  CsvLabels labels;
+  const Demonstration tall = loadDemonstration(dir + "/raise_tall.csv", options, labels);
+  const Demonstration shortOne = loadDemonstration(dir + "/raise_short.csv", options, labels);
+  const ModelSet m = train({&tall, &shortOne}, {{labels.numberOf("raise"), "raise", true}}, options);
+
+  // A medium-sized synthetic person raising the arm three times, at a third
+  // speed; one frame mid-stream lacks the left shoulder.
+  GestureRecogniser clean(m), gappy(m);
+  std::vector<double> raiseEnds;
+  std::vector<GestureDetection> fromClean, fromGappy;
+  double t = 0;
+  for (int rep = 0; rep < 3; ++rep) {
+    for (int f = 0; f < 30; ++f, t += 1.0 / 30) {
+      const double raise = f < 10 ? 0.0 : (f < 30 ? (f - 10) / 19.0 : 1.0);
+      const skeleton::Skeleton frame = stickFigure(t, 0.95, raise);
+      if (clean.step(frame)) fromClean.push_back(clean.detection());
+      if (gappy.step(frame)) fromGappy.push_back(gappy.detection());
+      if (rep == 1 && f == 15) {
+        skeleton::Skeleton broken = stickFigure(t + 0.01, 0.95, raise);
+        broken.joints[skeleton::jointIndex(skeleton::Joint::LeftShoulder)].tracked = false;
+        EXPECT_THROW(gappy.step(broken), skeleton::MissingJointError);
+      }
+    }
+    raiseEnds.push_back(t);
+    for (int f = 0; f < 20; ++f, t += 1.0 / 30) {
+      const skeleton::Skeleton frame = stickFigure(t, 0.95, f < 10 ? 1.0 - f / 10.0 : 0.0);
+      if (clean.step(frame)) fromClean.push_back(clean.detection());
+      if (gappy.step(frame)) fromGappy.push_back(gappy.detection());
+    }
+  }
+  ASSERT_EQ(fromClean.size(), 3u);
+  for (std::size_t i = 0; i < fromClean.size(); ++i) {
+    const GestureDetection& d = fromClean[i];
+    EXPECT_EQ(d.gesture, 0u);
+    // During the raise, or the first frames of the return to rest.
+    EXPECT_GT(d.time, raiseEnds[i] - 0.7) << "raise " << i;
+    EXPECT_LT(d.time, raiseEnds[i] + 0.35) << "raise " << i;
+    EXPECT_GE(d.score, m.decision.posteriorOn);
+    EXPECT_GE(d.progress, m.gestures[0].actionPhase);
+    EXPECT_LE(d.leadingSince, d.time);
+  }
+  // The frame without the left shoulder changed nothing.
+  ASSERT_EQ(fromGappy.size(), fromClean.size());
+  for (std::size_t i = 0; i < fromClean.size(); ++i) {
+    EXPECT_EQ(fromGappy[i].time, fromClean[i].time);
+    EXPECT_EQ(fromGappy[i].score, fromClean[i].score);
+  }
+  EXPECT_EQ(gappy.frames(), clean.frames());
+  EXPECT_EQ(clean.names().size(), 2u);
+  double sum = 0;
+  for (double p : clean.scores()) sum += p;
+  EXPECT_NEAR(sum, 1.0, 1e-9);
 }

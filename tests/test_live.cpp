@@ -333,6 +333,144 @@ TEST(BodyRouter, OneBankPerBodyAbsenceAndCapacity) {
   EXPECT_THROW(BodyRouter(nullptr, sink), UsageError);
 }
 
+// A bank that retires with an event of its own, as a recogniser deciding
+// its last interval does.
+class RetiringBank : public RecordingBank {
+ public:
+  using RecordingBank::RecordingBank;
+  void retire(EventSink& sink) override {
+    Event e;
+    e.label = "last words";
+    sink.event(e);
+  }
+};
+
+TEST(BodyRouter, RetireOnDemandRetiresAtOnceAndANewFrameMakesANewBank) {
+  std::map<std::int64_t, std::vector<double>> log;
+  LogSink sink;
+  RouterOptions options;
+  options.absence = 100.0;  // never reached: only retire() retires here
+  std::size_t banks = 0;
+  BodyRouter router(
+      [&](std::int64_t body) {
+        ++banks;
+        return std::unique_ptr<BodyBank>(new RetiringBank(body, log));
+      },
+      sink, options);
+  Frame f;
+  f.skeleton = frameOf(1, 0.0);
+  router.push(f);
+  f.skeleton = frameOf(2, 0.1);
+  router.push(f);
+  EXPECT_TRUE(router.retire(1));
+  EXPECT_EQ(router.bodies(), 1u);
+  EXPECT_FALSE(router.retire(1));  // no longer tracked: nothing happens
+  EXPECT_FALSE(router.retire(7));  // never seen
+  f.skeleton = frameOf(1, 0.2);    // the same id again: a new person, a new bank
+  router.push(f);
+  EXPECT_EQ(banks, 3u);
+  router.finish();
+  const std::vector<std::string> expected = {
+      "enter 1", "event 1", "enter 2", "event 2",      "event 0", "retire 1 requested",
+      "enter 1", "event 1", "event 0", "retire 2 end", "event 0", "retire 1 end"};
+  EXPECT_EQ(sink.lines, expected);
+  const RouterStats s = router.stats();
+  EXPECT_EQ(s.created, 3u);
+  EXPECT_EQ(s.retired, 3u);
+  EXPECT_EQ(s.capacity, 0u);
+  EXPECT_STREQ(toString(RetireReason::Requested), "requested");
+}
+
+TEST(BodyRouter, RetireRequestsOfAPushSourceComeInStreamOrderAndAreNeverDropped) {
+  std::map<std::int64_t, std::vector<double>> log;
+  LogSink sink;
+  RouterOptions options;
+  options.absence = 100.0;
+  BodyRouter router(
+      [&](std::int64_t body) { return std::unique_ptr<BodyBank>(new RecordingBank(body, log)); }, sink,
+      options);
+  SourceOptions queue;
+  queue.capacity = 3;
+  queue.overflow = OverflowPolicy::KeepLatest;
+  PushSource source("test", queue);
+  EXPECT_TRUE(source.push(frameOf(1, 0.0)));
+  EXPECT_TRUE(source.retire(1));
+  // The queue fills up: the last two drop the oldest frames, never the request.
+  EXPECT_TRUE(source.push(frameOf(1, 0.1)));
+  EXPECT_TRUE(source.push(frameOf(2, 0.2)));
+  EXPECT_TRUE(source.push(frameOf(1, 0.3)));
+  source.finish();
+  EXPECT_FALSE(source.retire(2));  // finished: discarded
+  run(source, router, sink);
+  // Frame 0.0 of body 1 and frame 0.1 were dropped; the request still came
+  // before body 1's frame at 0.3 and retired nothing (body 1 had no bank
+  // yet); body 1's frame at 0.3 made its bank.
+  EXPECT_EQ(source.stats().dropped, 2u);
+  const std::vector<std::string> expected = {"enter 2", "event 2",      "enter 1",
+                                             "event 1", "retire 2 end", "retire 1 end"};
+  EXPECT_EQ(sink.lines, expected);
+
+  // Without overflow, the request retires the body between its frames.
+  LogSink ordered;
+  BodyRouter second(
+      [&](std::int64_t body) { return std::unique_ptr<BodyBank>(new RecordingBank(body, log)); }, ordered,
+      options);
+  PushSource lossless("test", SourceOptions{16, OverflowPolicy::Block});
+  lossless.push(frameOf(1, 0.0));
+  lossless.push(frameOf(2, 0.1));
+  lossless.retire(1);
+  lossless.push(frameOf(2, 0.2));
+  lossless.finish();
+  run(lossless, second, ordered);
+  const std::vector<std::string> inOrder = {
+      "enter 1", "event 1", "enter 2", "event 2", "retire 1 requested", "event 2", "retire 2 end"};
+  EXPECT_EQ(ordered.lines, inOrder);
+}
+
+// Emits one event per frame labelled with its name; throws on frames at time 3.
+class NamedBank : public BodyBank {
+ public:
+  NamedBank(std::string name, std::vector<std::string>& log) : name_(std::move(name)), log_(log) {}
+  void frame(const Frame& frame, EventSink& sink) override {
+    log_.push_back(name_ + " " + std::to_string(static_cast<int>(frame.skeleton.time)));
+    if (frame.skeleton.time == 3.0 && name_ == "a") throw Error("a cannot use it");
+    if (frame.skeleton.time == 3.0 && name_ == "b") throw Error("b cannot use it either");
+    Event e;
+    e.label = name_;
+    sink.event(e);
+  }
+  void retire(EventSink&) override { log_.push_back(name_ + " retired"); }
+
+ private:
+  std::string name_;
+  std::vector<std::string>& log_;
+};
+
+TEST(CombineBanks, EveryBankGetsEveryFrameAndTheFirstErrorIsReportedOnce) {
+  std::vector<std::string> log;
+  const auto named = [&log](const std::string& name) -> BankFactory {
+    return [&log, name](std::int64_t) { return std::unique_ptr<BodyBank>(new NamedBank(name, log)); };
+  };
+  LogSink sink;
+  BodyRouter router(combineBanks({named("a"), named("b")}), sink);
+  Frame f;
+  for (double t : {1.0, 3.0, 4.0}) {
+    f.skeleton = frameOf(0, t);
+    router.push(f);
+  }
+  router.finish();
+  const std::vector<std::string> expected = {"a 1", "b 1", "a 3",       "b 3",
+                                             "a 4", "b 4", "a retired", "b retired"};
+  EXPECT_EQ(log, expected);
+  ASSERT_EQ(sink.notices.size(), 1u);
+  EXPECT_NE(sink.notices[0].find("a cannot use it"), std::string::npos) << sink.notices[0];
+  EXPECT_EQ(router.stats().failed, 1u);
+  EXPECT_EQ(sink.lines.size(), 2u + 4u);  // enter, 2 + 2 events, retire
+
+  EXPECT_THROW(combineBanks({}), UsageError);
+  EXPECT_THROW(combineBanks({named("a"), BankFactory()}), UsageError);
+}
+
 // ---------------------------------------------------------------- sinks
 
 TEST(JsonLinesSink, WritesTheSchemaFields) {

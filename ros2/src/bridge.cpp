@@ -208,6 +208,7 @@ void Bridge::pass(std::vector<BodyFrame>& frames, live::Clock::time_point arriva
       continue;
     }
     f.frame.body = ids_.toHammer(f.body);
+    passedBodies_.insert(f.body);
     source_.push(f.frame, arrival);
   }
 }
@@ -251,6 +252,16 @@ void Bridge::takeBodies() {
     trackedBodies_.swap(listed);
     // A body listed again may be held back again later, with a new notice.
     for (const std::string& id : trackedBodies_) gatedBodies_.erase(id);
+    // A body the list no longer names is retired now, behind its frames
+    // already queued, rather than after the router's absence time.
+    for (auto it = passedBodies_.begin(); it != passedBodies_.end();) {
+      if (trackedBodies_.count(*it) == 0) {
+        source_.retire(ids_.toHammer(*it));
+        it = passedBodies_.erase(it);
+      } else {
+        ++it;
+      }
+    }
   });
 }
 

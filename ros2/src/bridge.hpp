@@ -20,9 +20,11 @@
  * message number and what was wrong), and the bridge goes on.
  *
  * The body list (hri_msgs/IdsList, ROS4HRI) gates bodies: once a list has
- * arrived, only the bodies it names are passed on, so a body dropped from
- * the list gets no more frames and the router retires it after its absence
- * time; a body that reappears gets a new bank.
+ * arrived, only the bodies it names are passed on, and a body whose frames
+ * were passed on and that a new list no longer names is retired at once
+ * (live::PushSource::retire(), in order behind its frames already queued:
+ * the router retires it with RetireReason::Requested, without waiting for
+ * its absence time); a body that reappears gets a new bank.
  *
  * Thread safety: start() from one thread, stop() from any; source() is read by
  * one consumer (the router); sink() is called by the router's thread;
@@ -175,7 +177,8 @@ class Bridge {
   // Read and written by the DDS thread only.
   bool haveBodyList_ = false;
   std::set<std::string> trackedBodies_;
-  std::set<std::string> gatedBodies_;  // bodies whose frames were held back, for one notice each
+  std::set<std::string> gatedBodies_;   // bodies whose frames were held back, for one notice each
+  std::set<std::string> passedBodies_;  // bodies whose frames were passed on since last listed
   std::uint64_t bodyLists_ = 0;
 };
 

@@ -4,6 +4,7 @@ add_library(hammer_learned
   model_file.cpp
   pairs.cpp
   posterior.cpp
+  recogniser.cpp
   training.cpp)
 add_library(hammer::learned ALIAS hammer_learned)
 set_target_properties(hammer_learned PROPERTIES

@@ -16,6 +16,8 @@ const char* toString(RetireReason reason) {
       return "absent";
     case RetireReason::Capacity:
       return "capacity";
+    case RetireReason::Requested:
+      return "requested";
     case RetireReason::End:
       return "end";
   }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <string>
 
 namespace HAMMER {
@@ -12,6 +13,37 @@ void BodyBank::retire(EventSink&) {}
 
 namespace {
 
+// The banks of one body, one per factory of combineBanks().
+class CombinedBank : public BodyBank {
+ public:
+  explicit CombinedBank(std::vector<std::unique_ptr<BodyBank>> banks) : banks_(std::move(banks)) {}
+
+  void frame(const Frame& frame, EventSink& sink) override {
+    each([&](BodyBank& bank) { bank.frame(frame, sink); });
+  }
+  void retire(EventSink& sink) override {
+    each([&](BodyBank& bank) { bank.retire(sink); });
+  }
+
+ private:
+  // Runs @p call on every bank, then rethrows the first Error one threw:
+  // a bank that cannot use a frame does not keep it from the others.
+  template <class Call>
+  void each(Call&& call) {
+    std::exception_ptr first;
+    for (const std::unique_ptr<BodyBank>& bank : banks_) {
+      try {
+        call(*bank);
+      } catch (const Error&) {
+        if (!first) first = std::current_exception();
+      }
+    }
+    if (first) std::rethrow_exception(first);
+  }
+
+  std::vector<std::unique_ptr<BodyBank>> banks_;
+};
+
 std::string seconds(double s) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.2f s", s);
@@ -19,6 +51,23 @@ std::string seconds(double s) {
 }
 
 }  // namespace
+
+BankFactory combineBanks(const std::vector<BankFactory>& factories) {
+  if (factories.empty()) throw UsageError("combineBanks needs at least one bank factory");
+  for (const BankFactory& f : factories) {
+    if (!f) throw UsageError("combineBanks: a bank factory is empty");
+  }
+  if (factories.size() == 1) return factories.front();
+  return [factories](std::int64_t body) -> std::unique_ptr<BodyBank> {
+    std::vector<std::unique_ptr<BodyBank>> banks;
+    for (const BankFactory& f : factories) {
+      std::unique_ptr<BodyBank> bank = f(body);
+      if (!bank) return nullptr;  // the router reports a factory that returned none
+      banks.push_back(std::move(bank));
+    }
+    return std::unique_ptr<BodyBank>(new CombinedBank(std::move(banks)));
+  };
+}
 
 BodyRouter::BodyRouter(const BankFactory& factory, EventSink& sink, const RouterOptions& options)
     : factory_(factory), sink_(sink), options_(options) {
@@ -39,7 +88,7 @@ BodyRouter::~BodyRouter() {
   }
 }
 
-void BodyRouter::retire(std::size_t index, double now, RetireReason reason) {
+void BodyRouter::retireAt(std::size_t index, double now, RetireReason reason) {
   Body body = std::move(bodies_[index]);
   bodies_.erase(bodies_.begin() + static_cast<std::ptrdiff_t>(index));
   {
@@ -55,11 +104,21 @@ void BodyRouter::retire(std::size_t index, double now, RetireReason reason) {
 void BodyRouter::expire(double now) {
   for (std::size_t i = 0; i < bodies_.size();) {
     if (now - bodies_[i].lastSeen > options_.absence) {
-      retire(i, now, RetireReason::Absent);
+      retireAt(i, now, RetireReason::Absent);
     } else {
       ++i;
     }
   }
+}
+
+bool BodyRouter::retire(std::int64_t body) {
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    if (bodies_[i].id == body) {
+      retireAt(i, bodies_[i].lastSeen, RetireReason::Requested);
+      return true;
+    }
+  }
+  return false;
 }
 
 void BodyRouter::push(const Frame& frame) {
@@ -79,7 +138,7 @@ void BodyRouter::push(const Frame& frame) {
                    "retiring body " +
                    std::to_string(bodies_[oldest].id) + ", absent the longest (" +
                    seconds(now - bodies_[oldest].lastSeen) + ")");
-      retire(oldest, now, RetireReason::Capacity);
+      retireAt(oldest, now, RetireReason::Capacity);
     }
     Body body;
     body.id = id;
@@ -121,7 +180,7 @@ void BodyRouter::push(const Frame& frame) {
 }
 
 void BodyRouter::finish() {
-  while (!bodies_.empty()) retire(0, bodies_.front().lastSeen, RetireReason::End);
+  while (!bodies_.empty()) retireAt(0, bodies_.front().lastSeen, RetireReason::End);
   finished_ = true;
   sink_.flush();
 }
@@ -138,6 +197,7 @@ RouterStats BodyRouter::stats() const {
 
 void run(SkeletonSource& source, BodyRouter& router, EventSink& sink) {
   source.setErrorHandler([&sink](const ParseError& e) { sink.malformed(e); });
+  source.setRetireHandler([&router](std::int64_t body) { router.retire(body); });
   Frame frame;
   while (source.next(frame)) router.push(frame);
   router.finish();

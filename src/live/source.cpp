@@ -29,6 +29,20 @@ void SkeletonSource::reportMalformed(const ParseError& error) {
   if (handler) handler(error);
 }
 
+void SkeletonSource::setRetireHandler(const RetireHandler& handler) {
+  std::lock_guard<std::mutex> lock(errorMutex_);
+  retireHandler_ = handler;
+}
+
+void SkeletonSource::requestRetire(std::int64_t body) {
+  RetireHandler handler;
+  {
+    std::lock_guard<std::mutex> lock(errorMutex_);
+    handler = retireHandler_;
+  }
+  if (handler) handler(body);
+}
+
 std::uint64_t SkeletonSource::malformedCount() const {
   std::lock_guard<std::mutex> lock(errorMutex_);
   return malformed_;
@@ -51,9 +65,9 @@ bool PushSource::push(const skeleton::Skeleton& skeleton, Clock::time_point arri
   if (finished_ || closed_) return false;
   if (queue_.size() >= options_.capacity) {
     // KeepLatest: the oldest frame goes, so that what is queued stays recent.
-    // An error entry is kept: it does not count against the frames.
+    // Error and retirement entries are kept: they do not count against the frames.
     for (auto it = queue_.begin(); it != queue_.end(); ++it) {
-      if (!it->error) {
+      if (!it->error && !it->retire) {
         queue_.erase(it);
         ++dropped_;
         break;
@@ -76,6 +90,17 @@ void PushSource::reportError(const ParseError& error) {
   entry.error = std::make_shared<ParseError>(error);
   queue_.push_back(std::move(entry));
   ready_.notify_one();
+}
+
+bool PushSource::retire(std::int64_t body) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (finished_ || closed_) return false;
+  Entry entry;
+  entry.retire = true;
+  entry.frame.skeleton.body = body;
+  queue_.push_back(std::move(entry));
+  ready_.notify_one();
+  return true;
 }
 
 namespace {
@@ -124,6 +149,8 @@ void PushSource::close() {
 bool PushSource::next(Frame& frame) {
   for (;;) {
     std::shared_ptr<const ParseError> error;
+    bool retire = false;
+    std::int64_t body = 0;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       ready_.wait(lock, [this] { return !queue_.empty() || finished_ || closed_; });
@@ -140,6 +167,9 @@ bool PushSource::next(Frame& frame) {
       Entry& entry = queue_.front();
       if (entry.error) {
         error = entry.error;
+      } else if (entry.retire) {
+        retire = true;
+        body = entry.frame.skeleton.body;
       } else {
         frame = entry.frame;
         ++delivered_;
@@ -147,9 +177,14 @@ bool PushSource::next(Frame& frame) {
       queue_.pop_front();
       room_.notify_one();
     }
-    // The handler runs without the lock, so that it may push or report.
-    if (!error) return true;
-    reportMalformed(*error);
+    // The handlers run without the lock, so that they may push or report.
+    if (error) {
+      reportMalformed(*error);
+    } else if (retire) {
+      requestRetire(body);
+    } else {
+      return true;
+    }
   }
 }
 

@@ -5,47 +5,25 @@
 
 #include <hammer/learned/pairs.hpp>
 #include <hammer/learned/posterior.hpp>
+#include <hammer/learned/recogniser.hpp>
 
 namespace HAMMER {
 namespace eval {
 
-namespace {
-
-Core::Ptr singleThreadCore() {
-  CoreOptions options;
-  options.threads = 1;
-  return Core::make(options);
-}
-
-}  // namespace
-
 LearnedTrace runLearned(const learned::Demonstration& demo, const learned::ModelSet& models) {
-  Core::Ptr probabilistic = singleThreadCore(), additive = singleThreadCore();
-  learned::LearnedPairs logPairs(*probabilistic, models, learned::ConfidenceMode::Probabilistic);
-  // The additive mode's leak is the Core's decay rule: c <- leak c + gain.
-  learned::LearnedPairs gainPairs(*additive, models, learned::ConfidenceMode::Additive, models.decision.leak);
-  const StringVector& names = logPairs.names();
+  // The same scorers as a live learned::GestureRecogniser, one per mode,
+  // fed the same State of each frame.
+  learned::PairScorer probabilistic(models, learned::ConfidenceMode::Probabilistic);
+  learned::PairScorer additive(models, learned::ConfidenceMode::Additive);
   LearnedTrace t;
   learned::StateBuilder builder(models.velocityFrames);
-  std::vector<double> before(names.size(), 0.0), row(names.size()), evidence(names.size()), progress, now;
+  std::vector<double> progress;
   for (const skeleton::Skeleton& frame : demo.frames) {
     const State::Ptr state = builder.next(frame);
-    probabilistic->step(state);
-    additive->step(state);
-    // A probabilistic pair's confidence is its running log-evidence; the
-    // increment is the log-likelihood of this frame (0 at the first frame,
-    // which has no prediction to score yet).
-    probabilistic->confidences(now);
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      row[i] = now[i] - before[i];
-      before[i] = now[i];
-    }
-    additive->confidences(now);
-    for (std::size_t i = 0; i < names.size(); ++i) evidence[i] = now[i] * (1.0 - models.decision.leak);
-    logPairs.progress(progress);
+    t.logLikelihood.push_back(probabilistic.step(state));
+    t.evidence.push_back(additive.step(state));
+    probabilistic.progress(progress);
     t.times.push_back(frame.time);
-    t.logLikelihood.push_back(row);
-    t.evidence.push_back(evidence);
     t.progress.push_back(progress);
   }
   return t;
@@ -56,9 +34,12 @@ LearnedDecision decisionOf(const learned::ModelSet& models, LearnedMode mode) {
   LearnedDecision d;
   d.temperature = p.temperature;
   d.switchProbability = p.switchProbability;
-  d.refractoryFrames = p.refractoryFrames;
-  d.on = mode == LearnedMode::Probabilistic ? p.posteriorOn : p.additiveOn;
-  d.off = mode == LearnedMode::Probabilistic ? p.posteriorOff : p.additiveOff;
+  const learned::TriggerOptions levels =
+      learned::triggerOptions(p, mode == LearnedMode::Probabilistic ? learned::ConfidenceMode::Probabilistic
+                                                                    : learned::ConfidenceMode::Additive);
+  d.on = levels.on;
+  d.off = levels.off;
+  d.refractoryFrames = levels.refractoryFrames;
   return d;
 }
 
@@ -77,16 +58,11 @@ void learnedScores(const LearnedTrace& trace, LearnedMode mode, const LearnedDec
 
 std::vector<Event> triggerEvents(const LearnedTrace& trace, const std::vector<std::vector<double>>& scores,
                                  const learned::ModelSet& models, const LearnedDecision& decision) {
-  const std::size_t pairs = models.gestures.size() + 1;
-  std::vector<double> phases(pairs, -1.0);
-  for (std::size_t g = 0; g < models.gestures.size(); ++g) {
-    if (models.gestures[g].reported) phases[g + 1] = models.gestures[g].actionPhase;
-  }
   learned::TriggerOptions options;
   options.on = decision.on;
   options.off = decision.off;
   options.refractoryFrames = decision.refractoryFrames;
-  learned::EventTrigger trigger(phases, options);
+  learned::EventTrigger trigger(learned::triggerPhases(models), options);
   std::vector<Event> events;
   for (std::size_t f = 0; f < scores.size(); ++f) {
     const int fired = trigger.update(scores[f], trace.progress[f]);

@@ -5,7 +5,7 @@ target_include_directories(hammer_live_macarena PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(hammer_live_macarena PUBLIC hammer_live hammer_macarena_nao PRIVATE hammer_build_flags)
 
 add_executable(hammer-live main.cpp)
-target_link_libraries(hammer-live PRIVATE hammer_live_macarena hammer_build_flags)
+target_link_libraries(hammer-live PRIVATE hammer_live_common hammer_build_flags)
 install(TARGETS hammer-live RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The soak program: hammer_live_soak --minutes 60 --bodies 4 (docs/live.md);

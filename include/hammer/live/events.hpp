@@ -63,12 +63,13 @@ struct Event {
 
 /** Why a body's model bank was retired. */
 enum class RetireReason {
-  Absent,    ///< no frame for longer than RouterOptions::absence
-  Capacity,  ///< a new body arrived at RouterOptions::maxBodies; this one was absent longest
-  End        ///< the source ended
+  Absent,     ///< no frame for longer than RouterOptions::absence
+  Capacity,   ///< a new body arrived at RouterOptions::maxBodies; this one was absent longest
+  Requested,  ///< BodyRouter::retire() was called (e.g. the tracker no longer lists the body)
+  End         ///< the source ended
 };
 
-/** "absent", "capacity" or "end". */
+/** "absent", "capacity", "requested" or "end". */
 const char* toString(RetireReason reason);
 
 /**

@@ -12,7 +12,9 @@
  * older than RouterOptions::absence (measured on the frames' timestamps, so
  * a replay in simulated time behaves as the live run), and holds at most
  * RouterOptions::maxBodies banks: a new body at the cap retires the body
- * absent the longest first, with a notice to the sink. Every event a bank
+ * absent the longest first, with a notice to the sink. A caller that knows
+ * a body has gone (a tracker's body list no longer names it) retires it at
+ * once with retire(), without waiting for the absence. Every event a bank
  * emits carries its body id.
  *
  * Why a Core per body rather than every body's pairs in one Core: a Core
@@ -21,7 +23,7 @@
  * all its pairs on every State; and the measured cost per frame is lower
  * (docs/live.md, "Model banks").
  *
- * Thread safety: push(), expire() and finish() are called by one thread at
+ * Thread safety: push(), expire(), retire() and finish() are called by one thread at
  * a time (the thread that reads the source); the banks and the sink run on
  * it. bodies() and stats() may be called from any thread.
  */
@@ -58,6 +60,16 @@ class BodyBank {
 
 /** Makes the bank of a body the router has not seen (or has retired). */
 typedef std::function<std::unique_ptr<BodyBank>(std::int64_t body)> BankFactory;
+
+/**
+ * A factory whose bank for a body holds one bank of each of @p factories
+ * (say, the Macarena recogniser and the learned gestures), in that order.
+ * Every frame goes to every bank: when some throw Error, the others still
+ * get the frame and the first error is rethrown once they all have (the
+ * router reports it once); so does retire(). One factory is returned as is.
+ * @throws UsageError if @p factories is empty or holds an empty factory
+ */
+BankFactory combineBanks(const std::vector<BankFactory>& factories);
 
 /** Settings of a BodyRouter. */
 struct RouterOptions {
@@ -101,6 +113,15 @@ class BodyRouter {
   /** Retires the bodies absent for longer than the absence at timestamp @p now. */
   void expire(double now);
 
+  /**
+   * Retires @p body now (RetireReason::Requested): its bank emits what its
+   * frames completed (BodyBank::retire), then the sink is told, with the
+   * timestamp of the body's last frame as both times. A later frame of the
+   * same id makes a new bank, as for a new person.
+   * @return false if @p body is not tracked (nothing happens)
+   */
+  bool retire(std::int64_t body);
+
   /** Retires every body (RetireReason::End) and flushes the sink. */
   void finish();
 
@@ -115,7 +136,7 @@ class BodyRouter {
     double lastSeen;
     std::unique_ptr<BodyBank> bank;
   };
-  void retire(std::size_t index, double now, RetireReason reason);
+  void retireAt(std::size_t index, double now, RetireReason reason);
 
   BankFactory factory_;
   EventSink& sink_;
@@ -128,7 +149,8 @@ class BodyRouter {
 
 /**
  * Reads @p source to its end and routes every frame, reporting malformed
- * input to the router's sink; then finishes the router. Returns when the
+ * input to the router's sink and passing the source's retirement requests
+ * to BodyRouter::retire(); then finishes the router. Returns when the
  * source ends (or is closed from another thread).
  * @throws what the source's next() throws when it cannot go on
  */

@@ -29,10 +29,16 @@
  * Decisions downstream are taken on the frames' timestamps, so a dropped
  * frame never shifts them.
  *
+ * A producer that learns that a body has gone (a tracker's list of the
+ * bodies it tracks no longer names it) says so with PushSource::retire():
+ * the request travels in the queue with the frames, so the consumer sees
+ * every frame of the body pushed before it, then the request (the retire
+ * handler; live::run() passes it to BodyRouter::retire()).
+ *
  * Thread safety of every source: next() is called by one consumer thread at
  * a time; close(), stats() and name() may be called from any thread at any
- * time. PushSource::push(), reportError() and finish() may be called from
- * any number of producer threads.
+ * time. PushSource::push(), reportError(), retire() and finish() may be
+ * called from any number of producer threads.
  */
 
 #include <chrono>
@@ -91,6 +97,8 @@ class SkeletonSource {
  public:
   /** Told about every malformed line or datagram; the source goes on after it returns. */
   typedef std::function<void(const ParseError&)> ErrorHandler;
+  /** Told that the producer knows body @p body has gone (see the file comment). */
+  typedef std::function<void(std::int64_t body)> RetireHandler;
 
   virtual ~SkeletonSource();
   SkeletonSource(const SkeletonSource&) = delete;
@@ -124,16 +132,26 @@ class SkeletonSource {
    */
   void setErrorHandler(const ErrorHandler& handler);
 
+  /**
+   * Sets the handler of retirement requests (default: none, the request is
+   * dropped). Set it before the first next(). It runs on the consumer's
+   * thread, inside next(), in stream order with the frames.
+   */
+  void setRetireHandler(const RetireHandler& handler);
+
  protected:
   SkeletonSource();
   /** Counts @p error as malformed input and passes it to the handler. */
   void reportMalformed(const ParseError& error);
   /** Malformed inputs reported so far. */
   std::uint64_t malformedCount() const;
+  /** Passes a retirement request for @p body to the retire handler. */
+  void requestRetire(std::int64_t body);
 
  private:
   mutable std::mutex errorMutex_;
   ErrorHandler errorHandler_;
+  RetireHandler retireHandler_;
   std::uint64_t malformed_ = 0;
 };
 
@@ -164,6 +182,14 @@ class PushSource : public SkeletonSource {
   void reportError(const ParseError& error);
 
   /**
+   * Queues a request to retire @p body, behind the frames already queued:
+   * the consumer passes it to the retire handler once it has handed those
+   * out. Never dropped by KeepLatest, never waits for room.
+   * @return false if the source has been finished or closed (the request is discarded)
+   */
+  bool retire(std::int64_t body);
+
+  /**
    * The producer is done: next() returns the queued frames, then false.
    * @p error, if set, is thrown by next() after the queued frames (a
    * producer that failed for good), as a copy made here of its type
@@ -189,9 +215,12 @@ class PushSource : public SkeletonSource {
   mutable std::mutex mutex_;
   std::condition_variable ready_;  // a frame was queued, or the source ended
   std::condition_variable room_;   // a frame was taken (Block), or the source ended
+  // An entry is a frame, malformed input (error set) or a retirement
+  // request (retire set; frame.skeleton.body names the body).
   struct Entry {
     Frame frame;
-    std::shared_ptr<const ParseError> error;  // set: malformed input, not a frame
+    std::shared_ptr<const ParseError> error;
+    bool retire = false;
   };
   std::deque<Entry> queue_;
   std::uint64_t sequence_ = 0;

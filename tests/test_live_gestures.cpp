@@ -1,0 +1,205 @@
+// hammer-live --models on real recordings: the learned gestures of a model
+// file that hammer-train builds here from some MSRC-12 subjects
+// (HAMMER_SHARED_DATA_DIR/msrc12, SOURCE.md there; skipped when the data is
+// not there), run on the recordings of a subject the models never saw, give
+// exactly the detections that hammer-eval --models counts for the same
+// recording and file (its code: eval::runLearned and eval::learnedEvents on
+// learned::loadDemonstration), in both confidence modes, with the Macarena
+// recogniser running beside them or not.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <hammer/learned/model_file.hpp>
+#include <hammer/learned/training.hpp>
+
+#include "learned_eval.hpp"
+
+namespace HAMMER {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kLive = HAMMER_LIVE;
+const std::string kTrain = HAMMER_TRAIN;
+
+std::string dataDir() { return std::string(HAMMER_SHARED_DATA_DIR) + "/msrc12"; }
+
+std::string tempPath(const std::string& name) {
+  return ::testing::TempDir() + "hammer_live_gestures_" + std::to_string(::getpid()) + "_" + name;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The recordings of MSRC-12 subject @p subject ("p06"), in name order.
+std::vector<std::string> recordingsOf(const std::string& subject) {
+  std::vector<std::string> out;
+  for (const fs::directory_entry& e : fs::directory_iterator(dataDir())) {
+    const std::string stem = e.path().stem().string();
+    if (e.path().extension() == ".csv" && stem.size() > subject.size() &&
+        stem.compare(stem.size() - subject.size() - 1, std::string::npos, "_" + subject) == 0) {
+      out.push_back(e.path().string());
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The raw text of JSON field @p key of @p line ("" if absent): enough for
+// the flat objects hammer-live writes.
+std::string field(const std::string& line, const std::string& key) {
+  const std::string tag = "\"" + key + "\":";
+  const std::size_t at = line.find(tag);
+  if (at == std::string::npos) return "";
+  std::size_t begin = at + tag.size(), end = begin;
+  if (line[begin] == '"') {
+    end = line.find('"', begin + 1);
+    return line.substr(begin + 1, end - begin - 1);
+  }
+  while (end < line.size() && line[end] != ',' && line[end] != '}') ++end;
+  return line.substr(begin, end - begin);
+}
+
+struct Detection {
+  std::string time;  // as the JSON line prints it (%.6f)
+  std::string label;
+};
+
+bool operator==(const Detection& a, const Detection& b) { return a.time == b.time && a.label == b.label; }
+
+std::ostream& operator<<(std::ostream& out, const Detection& d) { return out << d.label << " at " << d.time; }
+
+struct LiveRun {
+  std::vector<Detection> gestures;
+  std::size_t decisions = 0;
+  std::size_t macarenas = 0;
+  std::string text;
+};
+
+LiveRun runLive(const std::string& recording, const std::string& models, const std::string& extra) {
+  const std::string out = tempPath("events.jsonl"), err = tempPath("text.txt");
+  const std::string command = "'" + kLive + "' '" + recording + "' --models '" + models + "' --events '" +
+                              out + "' --quiet " + extra + " > '" + err + "' 2>&1";
+  LiveRun r;
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+  r.text = slurp(err);
+  std::istringstream lines(slurp(out));
+  for (std::string line; std::getline(lines, line);) {
+    if (field(line, "kind") == "decision") ++r.decisions;
+    if (field(line, "kind") != "detection") continue;
+    if (field(line, "label") == "macarena") {
+      ++r.macarenas;
+      continue;
+    }
+    EXPECT_NE(field(line, "gesture"), "") << line;
+    EXPECT_NE(field(line, "progress"), "") << line;
+    r.gestures.push_back({field(line, "time"), field(line, "label")});
+  }
+  return r;
+}
+
+// What hammer-eval --models decides on @p recording (tools/eval/report.cpp).
+std::vector<Detection> evalRun(const std::string& recording, const learned::ModelSet& models,
+                               eval::LearnedMode mode) {
+  learned::TrainOptions options;
+  options.features = models.features;
+  options.velocityFrames = models.velocityFrames;
+  learned::CsvLabels labels;
+  const learned::Demonstration demo = learned::loadDemonstration(recording, options, labels);
+  const eval::LearnedTrace trace = eval::runLearned(demo, models);
+  std::vector<Detection> out;
+  for (const eval::Event& e : eval::learnedEvents(trace, models, mode, eval::decisionOf(models, mode))) {
+    std::string name;
+    for (const learned::GestureTemplate& g : models.gestures) {
+      if (g.label == e.gesture) name = g.name;
+    }
+    char time[64];
+    std::snprintf(time, sizeof time, "%.6f", e.time);
+    out.push_back({time, name});
+  }
+  return out;
+}
+
+class LiveGestures : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!fs::is_directory(dataDir())) return;
+    // Three training subjects; p06 is held out.
+    std::string command = "'" + kTrain + "'";
+    for (const char* subject : {"p02", "p04", "p05"}) {
+      for (const std::string& r : recordingsOf(subject)) command += " '" + r + "'";
+    }
+    models_ = tempPath("models.txt");
+    command += " -o '" + models_ + "' > '" + tempPath("train.txt") + "' 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0) << command << "\n" << slurp(tempPath("train.txt"));
+  }
+  void SetUp() override {
+    if (!fs::is_directory(dataDir())) GTEST_SKIP() << dataDir() << " is absent";
+    ASSERT_TRUE(fs::exists(models_));
+  }
+  static std::string models_;
+};
+
+std::string LiveGestures::models_;
+
+TEST_F(LiveGestures, HeldOutSubjectGivesHammerEvalsDetectionsInBothModes) {
+  const learned::ModelSet models = learned::readModelSet(models_);
+  const std::vector<std::string> heldOut = recordingsOf("p06");
+  ASSERT_EQ(heldOut.size(), 6u);
+  std::size_t total = 0;
+  for (const std::string& recording : heldOut) {
+    SCOPED_TRACE(recording);
+    // hammer-eval takes a recording for one person throughout; the router
+    // would take a tracking gap longer than its absence for the person
+    // leaving and start a new bank, so the absence is set past any gap.
+    const LiveRun probabilistic = runLive(recording, models_, "--absence 100000");
+    EXPECT_EQ(probabilistic.gestures, evalRun(recording, models, eval::LearnedMode::Probabilistic));
+    // The Macarena recogniser kept running beside the gestures.
+    EXPECT_GT(probabilistic.decisions, 0u);
+    EXPECT_NE(probabilistic.text.find("Nao Macarena recogniser"), std::string::npos) << probabilistic.text;
+
+    const LiveRun additive =
+        runLive(recording, models_, "--absence 100000 --gesture-mode additive --no-macarena");
+    EXPECT_EQ(additive.gestures, evalRun(recording, models, eval::LearnedMode::Additive));
+    EXPECT_EQ(additive.decisions, 0u);
+    EXPECT_EQ(additive.macarenas, 0u);
+    total += probabilistic.gestures.size() + additive.gestures.size();
+  }
+  // The comparison is not between two empty lists.
+  EXPECT_GT(total, 30u);
+}
+
+TEST_F(LiveGestures, AModelFileThatCannotBeReadNamesItsLineAndFailsAtOnce) {
+  const std::string bad = tempPath("bad_models.txt");
+  {
+    std::ofstream out(bad);
+    out << "hammer-gesture-models 1\nframe_period soon\n";
+  }
+  const std::string err = tempPath("bad.txt");
+  const int status =
+      std::system(("'" + kLive + "' - --models '" + bad + "' < /dev/null > '" + err + "' 2>&1").c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << status;
+  const std::string text = slurp(err);
+  EXPECT_NE(text.find(bad + ":2:"), std::string::npos) << text;
+
+  const int usage = std::system(("'" + kLive + "' - --no-macarena < /dev/null > '" + err + "' 2>&1").c_str());
+  EXPECT_TRUE(WIFEXITED(usage) && WEXITSTATUS(usage) == 2) << usage;
+  EXPECT_NE(slurp(err).find("--no-macarena"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace HAMMER

@@ -1,0 +1,44 @@
+#include "gesture_bank.hpp"
+
+#include <hammer/errors.hpp>
+
+namespace HAMMER {
+namespace live {
+
+const char* toString(learned::ConfidenceMode mode) {
+  return mode == learned::ConfidenceMode::Probabilistic ? "probabilistic" : "additive";
+}
+
+GestureBank::GestureBank(std::int64_t body, const learned::ModelSet& models, learned::ConfidenceMode mode)
+    : recogniser_(models, mode) {
+  event_.kind = EventKind::Detection;
+  event_.body = body;
+  event_.text.emplace_back("mode", toString(mode));
+  event_.numbers.emplace_back("gesture", 0.0);
+  event_.numbers.emplace_back("progress", 0.0);
+}
+
+void GestureBank::frame(const Frame& frame, EventSink& sink) {
+  if (!recogniser_.step(frame.skeleton)) return;
+  const learned::GestureDetection& d = recogniser_.detection();
+  const learned::GestureTemplate& gesture = recogniser_.models().gestures[d.gesture];
+  event_.time = d.time;
+  event_.startTime = d.leadingSince;
+  event_.label = gesture.name;
+  event_.confidence = d.score;
+  ++event_.index;
+  event_.arrival = frame.arrival;
+  event_.numbers[0].second = gesture.label;
+  event_.numbers[1].second = d.progress;
+  sink.event(event_);
+}
+
+BankFactory gestureBanks(std::shared_ptr<const learned::ModelSet> models, learned::ConfidenceMode mode) {
+  if (!models) throw UsageError("gestureBanks needs a model set");
+  return [models, mode](std::int64_t body) -> std::unique_ptr<BodyBank> {
+    return std::unique_ptr<BodyBank>(new GestureBank(body, *models, mode));
+  };
+}
+
+}  // namespace live
+}  // namespace HAMMER

@@ -1,0 +1,216 @@
+#include "program.hpp"
+
+#include <pthread.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <thread>
+
+#include <hammer/errors.hpp>
+
+#include "gesture_bank.hpp"
+#include "macarena_bank.hpp"
+
+namespace HAMMER {
+namespace live {
+
+double parseSeconds(const std::string& option, const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(v > 0) || v > 1e6) {
+    throw UsageError(option + " expects a positive number of seconds, not \"" + text + "\"");
+  }
+  return v;
+}
+
+unsigned long parseNumber(const std::string& option, const std::string& text, unsigned long low,
+                          unsigned long high) {
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+  if (text.empty() || text[0] == '-' || *end != '\0' || v < low || v > high) {
+    throw UsageError(option + " expects a whole number from " + std::to_string(low) + " to " +
+                     std::to_string(high) + ", not \"" + text + "\"");
+  }
+  return static_cast<unsigned long>(v);
+}
+
+// ------------------------------------------------------------ ArgumentReader
+
+std::string ArgumentReader::value() {
+  if (index_ + 1 >= argc_) throw UsageError(argument() + " expects a value");
+  return argv_[++index_];
+}
+
+unsigned long ArgumentReader::number(unsigned long low, unsigned long high) {
+  const std::string option = argument();
+  return parseNumber(option, value(), low, high);
+}
+
+// --------------------------------------------------------- shared options
+
+const char* const kRecogniserOptions =
+    "  --interval SECONDS       frame time per Macarena decision (default 0.5: the paper's 15 frames at 30 "
+    "Hz)\n"
+    "  --absence SECONDS        retire a person after this much frame time without a frame (default 2)\n"
+    "  --max-bodies N           people tracked at once; a new one retires the longest absent (default 8)\n"
+    "  --models FILE            also run the learned gestures of FILE (a hammer-train model file) per "
+    "person;\n"
+    "                           each recognised gesture is a detection labelled with the gesture's name\n"
+    "  --gesture-mode MODE      probabilistic (default: the posterior over the pairs) or additive, as the\n"
+    "                           two modes of hammer-eval --models\n"
+    "  --no-macarena            with --models: run the learned gestures only\n"
+    "  --quiet                  print detections, people entering and leaving, and the summary only\n";
+
+bool parseRecogniserOption(ArgumentReader& args, RecogniserSettings& settings) {
+  const std::string arg = args.argument();
+  if (arg == "--interval") {
+    settings.interval = args.seconds();
+  } else if (arg == "--absence") {
+    settings.router.absence = args.seconds();
+  } else if (arg == "--max-bodies") {
+    settings.router.maxBodies = args.number(1, 1000);
+  } else if (arg == "--models") {
+    settings.models = args.value();
+    if (settings.models.empty()) throw UsageError("--models expects a file name");
+  } else if (arg == "--gesture-mode") {
+    const std::string v = args.value();
+    if (v == "probabilistic") {
+      settings.gestureMode = learned::ConfidenceMode::Probabilistic;
+    } else if (v == "additive") {
+      settings.gestureMode = learned::ConfidenceMode::Additive;
+    } else {
+      throw UsageError("--gesture-mode expects probabilistic or additive, not \"" + v + "\"");
+    }
+  } else if (arg == "--no-macarena") {
+    settings.macarena = false;
+  } else if (arg == "--quiet") {
+    settings.quiet = true;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void checkRecogniserSettings(const RecogniserSettings& settings) {
+  if (!settings.macarena && settings.models.empty()) {
+    throw UsageError("--no-macarena leaves nothing to run without --models FILE");
+  }
+}
+
+// ------------------------------------------------------------ Recognisers
+
+Recognisers::Recognisers(const RecogniserSettings& settings) : settings_(settings) {
+  macarena_.interval = settings.interval;
+  if (!settings.models.empty()) {
+    models_ = std::make_shared<const learned::ModelSet>(learned::readModelSet(settings.models));
+  }
+}
+
+BankFactory Recognisers::banks(const BankFactory& macarena) {
+  std::vector<BankFactory> factories;
+  if (settings_.macarena) factories.push_back(macarena ? macarena : macarenaBanks(robot_, macarena_));
+  if (models_) factories.push_back(gestureBanks(models_, settings_.gestureMode));
+  return combineBanks(factories);
+}
+
+std::string Recognisers::describe() const {
+  std::string out;
+  if (settings_.macarena) {
+    char every[64];
+    std::snprintf(every, sizeof every, "decision every %.3f s of frame time", settings_.interval);
+    out = robot_.name() + " Macarena recogniser (" + every + ")";
+  }
+  if (models_) {
+    std::size_t reported = 0;
+    for (const learned::GestureTemplate& g : models_->gestures) reported += g.reported ? 1 : 0;
+    if (!out.empty()) out += " and ";
+    out += std::to_string(reported) + " learned gestures of " + settings_.models + " (" +
+           toString(settings_.gestureMode) + ")";
+  }
+  return out;
+}
+
+// ------------------------------------------------------------ StopOnSignal
+
+StopOnSignal::StopOnSignal() {
+  // SIGUSR1 only wakes the waiting thread when the run ends by itself.
+  sigemptyset(&signals_);
+  sigaddset(&signals_, SIGINT);
+  sigaddset(&signals_, SIGTERM);
+  sigaddset(&signals_, SIGUSR1);
+  pthread_sigmask(SIG_BLOCK, &signals_, nullptr);
+}
+
+int StopOnSignal::run(SkeletonSource& source, BodyRouter& router, EventSink& sink,
+                      const std::function<void()>& stop, std::ostream& text, const std::string& prefix) {
+  std::thread waiter([this, &stop] {
+    int signal = 0;
+    sigwait(&signals_, &signal);
+    if (signal != SIGUSR1) stop();
+  });
+  int status = 0;
+  try {
+    live::run(source, router, sink);
+  } catch (const std::exception& e) {
+    router.finish();
+    text << prefix << e.what() << "\n";
+    status = 1;
+  }
+  // Wakes the waiter if no signal did (it then stops nothing).
+  pthread_kill(waiter.native_handle(), SIGUSR1);
+  waiter.join();
+  return status;
+}
+
+// ------------------------------------------------------------ the summary
+
+namespace {
+
+std::string milliseconds(double seconds) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3f ms", seconds * 1e3);
+  return buffer;
+}
+
+}  // namespace
+
+void writeSummary(std::ostream& text, const std::string& prefix, const SourceStats& s, const RouterStats& r,
+                  const EventCounter& events, const LatencyRecorder& latency, const std::string& malformed) {
+  text << prefix << s.frames << " frames, " << r.created << " bodies, " << events.decisions()
+       << " decisions, " << events.detections() << " detections";
+  if (s.dropped != 0) text << ", " << s.dropped << " frames dropped (queue full)";
+  if (s.malformed != 0) text << ", " << s.malformed << " " << malformed;
+  if (r.outOfOrder != 0) text << ", " << r.outOfOrder << " frames out of order";
+  if (r.failed != 0) text << ", " << r.failed << " frames not usable";
+  if (latency.count() != 0) {
+    text << "; latency from frame arrival to event p50 " << milliseconds(latency.percentile(0.5)) << ", p99 "
+         << milliseconds(latency.percentile(0.99)) << ", max " << milliseconds(latency.max());
+  }
+  text << "\n";
+  text.flush();
+}
+
+// ------------------------------------------------------------ programMain
+
+int programMain(const std::string& name, const char* usage, const std::function<bool()>& parse,
+                const std::function<int()>& run) {
+  try {
+    if (!parse()) {
+      std::cout << usage;
+      return 0;
+    }
+  } catch (const UsageError& e) {
+    std::cerr << name << ": " << e.what() << "\n" << usage;
+    return 2;
+  }
+  try {
+    return run();
+  } catch (const std::exception& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace live
+}  // namespace HAMMER

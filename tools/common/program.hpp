@@ -1,0 +1,198 @@
+#pragma once
+
+/** @file
+ * What hammer-live and hammer-ros2 share around the live pipeline, so that
+ * each program only says where its frames come from and where its events
+ * go:
+ *
+ *     main() ─> programMain(): usage errors (2), --help (0), failures (1)
+ *                  │
+ *                  ├─ ArgumentReader + parseRecogniserOption(): the shared options
+ *                  │   (--interval, --absence, --max-bodies, --models, --gesture-mode,
+ *                  │    --no-macarena, --quiet), help text kRecogniserOptions
+ *                  ├─ Recognisers: the Nao Macarena recogniser and the learned
+ *                  │   gestures of --models, as one bank per body
+ *                  └─ StopOnSignal::run(): live::run() until the source ends or
+ *                      SIGINT/SIGTERM stops it; then writeSummary()
+ *
+ * Thread safety: StopOnSignal must be made before the program starts any
+ * thread (see there); everything else belongs to the main thread.
+ */
+
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <memory>
+#include <string>
+
+#include <signal.h>
+
+#include <hammer/learned/model_file.hpp>
+#include <hammer/learned/pairs.hpp>
+#include <hammer/live/events.hpp>
+#include <hammer/live/router.hpp>
+#include <hammer/live/source.hpp>
+
+#include "macarena/nao/nao_models.hpp"
+#include "macarena/recogniser.hpp"
+
+namespace HAMMER {
+namespace live {
+
+/** @p text as a positive number of seconds (at most 10^6). @throws UsageError naming @p option */
+double parseSeconds(const std::string& option, const std::string& text);
+
+/** @p text as a whole number in [@p low, @p high]. @throws UsageError naming @p option */
+unsigned long parseNumber(const std::string& option, const std::string& text, unsigned long low,
+                          unsigned long high);
+
+/** Walks a command line: each argument in turn, and the values of options. */
+class ArgumentReader {
+ public:
+  ArgumentReader(int argc, char** argv) : argc_(argc), argv_(argv) {}
+  /** Moves to the next argument; false after the last. */
+  bool next() { return ++index_ < argc_; }
+  /** The current argument. */
+  std::string argument() const { return argv_[index_]; }
+  /** The value after the current option (and moves past it). @throws UsageError if there is none */
+  std::string value();
+  /** value() as seconds (parseSeconds). */
+  double seconds() { return parseSeconds(argument(), value()); }
+  /** value() as a whole number in [@p low, @p high] (parseNumber). */
+  unsigned long number(unsigned long low, unsigned long high);
+
+ private:
+  int argc_;
+  char** argv_;
+  int index_ = 0;
+};
+
+/** What both programs run per body, from their shared options. */
+struct RecogniserSettings {
+  /** Frame time per Macarena decision (--interval). */
+  double interval = 0.5;
+  /** --absence, --max-bodies. */
+  RouterOptions router;
+  /** A hammer-train model file (--models); empty: no learned gestures. */
+  std::string models;
+  /** How the learned gestures decide (--gesture-mode). */
+  learned::ConfidenceMode gestureMode = learned::ConfidenceMode::Probabilistic;
+  /** False with --no-macarena: the learned gestures only. */
+  bool macarena = true;
+  /** --quiet: print detections, bodies and the summary only. */
+  bool quiet = false;
+};
+
+/**
+ * If the current argument of @p args is one of the shared options, reads it
+ * (and its value) into @p settings and returns true.
+ * @throws UsageError for a bad value
+ */
+bool parseRecogniserOption(ArgumentReader& args, RecogniserSettings& settings);
+
+/**
+ * Checks what no single option can: --no-macarena needs --models.
+ * @throws UsageError
+ */
+void checkRecogniserSettings(const RecogniserSettings& settings);
+
+/** The help text of the shared options, one per line, indented as the programs' usage. */
+extern const char* const kRecogniserOptions;
+
+/**
+ * The recognisers of one program run: the Nao Macarena recogniser (unless
+ * RecogniserSettings::macarena is false) and the learned gestures of the
+ * model file (if one is given), read once and shared by every body's bank.
+ */
+class Recognisers {
+ public:
+  /** @throws ParseError if the model file cannot be read (it names file, line and column) */
+  explicit Recognisers(const RecogniserSettings& settings);
+
+  /** The Nao robot whose pairs the Macarena banks run (it must outlive the banks). */
+  macarena::RobotPairs& robot() { return robot_; }
+  /** The Macarena recogniser's options (the interval of the settings). */
+  const macarena::RecogniserOptions& macarenaOptions() const { return macarena_; }
+  /** The learned models; null without --models. */
+  const std::shared_ptr<const learned::ModelSet>& models() const { return models_; }
+
+  /**
+   * The bank factory for BodyRouter: @p macarena (the program's own
+   * Macarena banks; empty: live::macarenaBanks) unless the Macarena
+   * recogniser is off, then the learned gestures, one bank per body
+   * (live::combineBanks).
+   */
+  BankFactory banks(const BankFactory& macarena = BankFactory());
+
+  /** One line for the banner: what runs, e.g. "Nao Macarena recogniser (decision every 0.500 s of frame time)
+   * and 6 learned gestures of m.txt (probabilistic)". */
+  std::string describe() const;
+
+ private:
+  RecogniserSettings settings_;
+  macarena::nao::NaoRobot robot_;
+  macarena::RecogniserOptions macarena_;
+  std::shared_ptr<const learned::ModelSet> models_;
+};
+
+/** Counts the decisions and detections it sees (for the summary). */
+class EventCounter : public EventSink {
+ public:
+  void event(const Event& e) override { ++(e.kind == EventKind::Decision ? decisions_ : detections_); }
+  std::uint64_t decisions() const { return decisions_; }
+  std::uint64_t detections() const { return detections_; }
+
+ private:
+  std::uint64_t decisions_ = 0;
+  std::uint64_t detections_ = 0;
+};
+
+/**
+ * Stops a run on SIGINT or SIGTERM. The constructor blocks those signals
+ * in the calling thread, and so in every thread started after it (the
+ * threads of a source, of Cyclone DDS...): make it before any. run() waits
+ * for them on a thread of its own, so that a signal only ever runs the
+ * stop action there, never interrupts the pipeline.
+ */
+class StopOnSignal {
+ public:
+  StopOnSignal();
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+
+  /**
+   * Routes @p source through @p router (live::run) until it ends; a signal
+   * meanwhile calls @p stop (which must make the source end: close() it,
+   * or stop its producer). If the run fails, the router is finished, the
+   * error is written to @p text after @p prefix, and 1 is returned; 0
+   * otherwise.
+   */
+  int run(SkeletonSource& source, BodyRouter& router, EventSink& sink, const std::function<void()>& stop,
+          std::ostream& text, const std::string& prefix);
+
+ private:
+  sigset_t signals_;
+};
+
+/**
+ * The closing line's figures, after @p prefix: frames, bodies, decisions
+ * and detections, what was dropped, malformed (counted as "N @p malformed")
+ * or unusable, and the latency from a frame's arrival to its event (p50,
+ * p99, max).
+ */
+void writeSummary(std::ostream& text, const std::string& prefix, const SourceStats& source,
+                  const RouterStats& router, const EventCounter& events, const LatencyRecorder& latency,
+                  const std::string& malformed = "malformed lines skipped");
+
+/**
+ * main() of a program: @p parse reads the command line and returns false
+ * if --help was asked (then @p usage goes to stdout, exit status 0); a
+ * UsageError it throws is printed with @p usage to stderr (status 2);
+ * otherwise @p run's status, or 1 if it throws (the error printed after
+ * "@p name: ").
+ */
+int programMain(const std::string& name, const char* usage, const std::function<bool()>& parse,
+                const std::function<int()>& run);
+
+}  // namespace live
+}  // namespace HAMMER
