@@ -162,9 +162,11 @@ if(HAMMER_BUILD_TESTS)
   # Both DDS implementations in one process, on 127.0.0.1.
   hammer_add_test(test_ros2_wire SOURCES tests/test_ros2_wire.cpp LIBS hammer_ros2 hammer_ros2_peer LABELS ros2)
   set_tests_properties(test_ros2_wire PROPERTIES TIMEOUT 60 ENVIRONMENT HAMMER_ROS2_DOMAIN=110)
-  hammer_add_test(test_ros2_bridge SOURCES tests/test_ros2_bridge.cpp LIBS hammer_ros2_peer LABELS ros2)
-  target_compile_definitions(test_ros2_bridge PRIVATE HAMMER_ROS2_BRIDGE="$<TARGET_FILE:hammer-ros2>")
-  add_dependencies(test_ros2_bridge hammer-ros2)
+  hammer_add_test(test_ros2_bridge SOURCES tests/test_ros2_bridge.cpp LIBS hammer_ros2_peer hammer_live_common
+    LABELS ros2)
+  target_compile_definitions(test_ros2_bridge PRIVATE HAMMER_ROS2_BRIDGE="$<TARGET_FILE:hammer-ros2>"
+    HAMMER_TRAIN="$<TARGET_FILE:hammer-train>")
+  add_dependencies(test_ros2_bridge hammer-ros2 hammer-train)
   set_tests_properties(test_ros2_bridge PROPERTIES TIMEOUT 120 ENVIRONMENT HAMMER_ROS2_DOMAIN=150)
   add_test(NAME hammer_ros2_help COMMAND hammer-ros2 --help)
   set_tests_properties(hammer_ros2_help PROPERTIES LABELS ros2

@@ -10,14 +10,24 @@
 // 2. Malformed and out-of-range input (NaN positions, unknown joint ids,
 //    bad stamps, a body that vanishes mid-dance) is reported on
 //    /hammer/events and the bridge goes on.
+// 3. A ROS4HRI body list (/humans/bodies/tracked) that no longer names a
+//    body retires it at once, without waiting for its absence time.
+// 4. With --models, the learned gestures of a model file that hammer-train
+//    builds from some MSRC-12 subjects (HAMMER_SHARED_DATA_DIR; skipped
+//    without it), on a recording of a subject the models never saw sent as
+//    markers, are published as detections labelled with the gesture's name:
+//    exactly those of the file run of the same banks.
 //
 // Every bridge process is stopped by its test (BridgeProcess).
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <limits>
 #include <memory>
 #include <string>
@@ -32,6 +42,7 @@
 
 #include "bridge_process.hpp"
 #include "fastdds_peer.hpp"
+#include "gesture_bank.hpp"
 #include "macarena/nao/nao_kinematics.hpp"
 #include "macarena/nao/nao_models.hpp"
 #include "macarena/runner.hpp"
@@ -39,6 +50,7 @@
 
 #include "Confidences_PubSubTypes.h"
 #include "Event_PubSubTypes.h"
+#include "IdsList_PubSubTypes.h"
 #include "JointTrajectory_PubSubTypes.h"
 #include "MarkerArray_PubSubTypes.h"
 #include "ParticipantEntitiesInfo_PubSubTypes.h"
@@ -50,6 +62,7 @@ using namespace HAMMER;
 namespace peer = ros2::peer;
 using EventMsg = hammer_msgs::msg::dds_::Event_;
 using MarkerArray = visualization_msgs::msg::dds_::MarkerArray_;
+using IdsList = hri_msgs::msg::dds_::IdsList_;
 
 constexpr auto kTimeout = 20s;
 // Frames are sent every 2 ms: 15 times real time, with the stamps of 30 Hz.
@@ -68,6 +81,18 @@ std::vector<live::Event> fileRun(const std::string& path) {
   macarena::nao::NaoRobot robot;
   Collect collect;
   live::BodyRouter router(live::macarenaBanks(robot, macarena::RecogniserOptions()), collect);
+  live::run(source, router, collect);
+  return collect.events;
+}
+
+// The file run of the learned gestures of @p models alone.
+std::vector<live::Event> gestureFileRun(const std::string& path, const std::string& models) {
+  live::RecordingSource source(path);
+  Collect collect;
+  live::BodyRouter router(
+      live::gestureBanks(std::make_shared<const learned::ModelSet>(learned::readModelSet(models)),
+                         learned::ConfidenceMode::Probabilistic),
+      collect);
   live::run(source, router, collect);
   return collect.events;
 }
@@ -381,6 +406,169 @@ TEST(Ros2Bridge, MalformedInputIsReportedAndTheBridgeGoesOn) {
   for (const EventMsg& e : ofKind(all, "decision")) body2Decisions += e.body_id_() == "2";
   EXPECT_GT(body2Decisions, 30u);
   EXPECT_FALSE(retiredAtEnd(all, "2"));
+}
+
+TEST(Ros2Bridge, ABodyListThatNoLongerNamesABodyRetiresItAtOnce) {
+  const std::vector<skeleton::Skeleton> frames = readFrames(macarena::defaultRecordingPath());
+  ASSERT_GT(frames.size(), 300u);
+  Session s(0, {"--absence", "5"});
+  peer::Writer<IdsList, hri_msgs::msg::dds_::IdsList_PubSubType> bodies(
+      s.participant, "rt/humans/bodies/tracked", {true, false, 10});
+  ASSERT_TRUE(s.markers.waitForMatch(kTimeout)) << s.bridge.log();
+  ASSERT_TRUE(bodies.waitForMatch(kTimeout)) << s.bridge.log();
+  ASSERT_TRUE(s.handshake()) << s.bridge.log();
+  const auto list = [&](const std::vector<std::string>& ids) {
+    IdsList l;
+    l.ids_(ids);
+    bodies.write(l);
+  };
+  list({"1", "2"});
+
+  // Bodies 1 and 2 for 4 s of frame time, then the list drops body 2 and
+  // body 1 goes on to 6 s.
+  std::vector<std::vector<skeleton::Skeleton>> both, one;
+  for (skeleton::Skeleton f : frames) {
+    if (f.time >= 6.0) break;
+    f.body = 1;
+    if (f.time >= 4.0) {
+      one.push_back({f});
+      continue;
+    }
+    skeleton::Skeleton other = f;
+    other.body = 2;
+    both.push_back({f, other});
+  }
+  ASSERT_FALSE(both.empty());
+  ASSERT_FALSE(one.empty());
+  const double lastOfBody2 = both.back()[1].time;
+  s.publish(both);
+  ASSERT_TRUE(s.drain()) << s.bridge.log();
+  list({"1"});
+  const auto retired2 = [](const std::vector<EventMsg>& got) {
+    std::size_t n = 0;
+    for (const EventMsg& e : got) n += e.kind_() == "retired" && e.body_id_() == "2";
+    return n;
+  };
+  // Retired on the list alone: no frame of either body came since.
+  ASSERT_TRUE(s.events.waitFor(kTimeout, [&](const auto& got) { return retired2(got) == 1; }))
+      << s.bridge.log();
+  // Body 1 goes on for 2 s of frame time; body 2 has no bank to time out.
+  s.publish(one);
+  ASSERT_TRUE(s.drain()) << s.bridge.log();
+  const int status = s.stop();
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << s.bridge.log();
+  ASSERT_TRUE(s.events.waitFor(kTimeout, [](const auto& got) { return retiredAtEnd(got, "1"); }))
+      << s.bridge.log();
+
+  // The same frames and the same retirement through a router in this
+  // process: the bridge published exactly its decisions.
+  Collect local;
+  macarena::nao::NaoRobot robot;
+  live::RouterOptions options;
+  options.absence = 5;
+  live::BodyRouter router(live::macarenaBanks(robot, macarena::RecogniserOptions()), local, options);
+  live::Frame frame;
+  for (const auto& message : both) {
+    for (const skeleton::Skeleton& f : message) {
+      frame.skeleton = f;
+      router.push(frame);
+    }
+  }
+  ASSERT_TRUE(router.retire(2));
+  for (const auto& message : one) {
+    frame.skeleton = message[0];
+    router.push(frame);
+  }
+  router.finish();
+
+  const std::vector<EventMsg> all = s.events.snapshot();
+  EXPECT_EQ(retired2(all), 1u);
+  std::vector<EventMsg> decisions;
+  for (const EventMsg& e : all) {
+    if (e.kind_() == "retired" && e.body_id_() == "2") {
+      EXPECT_EQ(e.label_(), "requested");
+      EXPECT_NEAR(seconds(e), lastOfBody2, 1e-6);
+    }
+    if (e.kind_() == "decision") decisions.push_back(e);
+  }
+  ASSERT_EQ(decisions.size(), local.events.size()) << s.bridge.log();
+  std::size_t body2 = 0;
+  for (std::size_t i = 0; i < decisions.size(); ++i) {
+    EXPECT_EQ(decisions[i].body_id_(), std::to_string(local.events[i].body)) << "decision " << i;
+    EXPECT_EQ(decisions[i].label_(), local.events[i].label) << "decision " << i;
+    EXPECT_NEAR(seconds(decisions[i]), local.events[i].time, 1e-6) << "decision " << i;
+    body2 += decisions[i].body_id_() == "2";
+  }
+  // Body 2 decided up to its retirement, never after.
+  EXPECT_GE(body2, 7u);
+  for (const EventMsg& e : decisions) {
+    if (e.body_id_() == "2") {
+      EXPECT_LE(seconds(e), lastOfBody2 + 1e-6);
+    }
+  }
+}
+
+// Trains the model file of the gesture test from subjects p02, p04 and p05
+// with hammer-train; empty if the data is not there.
+std::string trainModels() {
+  const std::string dir = std::string(HAMMER_SHARED_DATA_DIR) + "/msrc12";
+  if (!std::filesystem::is_directory(dir)) return "";
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    for (const char* subject : {"_p02.csv", "_p04.csv", "_p05.csv"}) {
+      if (name.size() > 8 && name.compare(name.size() - 8, 8, subject) == 0)
+        files.push_back(e.path().string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  const std::string models =
+      ::testing::TempDir() + "hammer_ros2_models_" + std::to_string(::getpid()) + ".txt";
+  std::string command = "'" + std::string(HAMMER_TRAIN) + "'";
+  for (const std::string& f : files) command += " '" + f + "'";
+  command += " -o '" + models + "' > /dev/null";
+  return std::system(command.c_str()) == 0 ? models : std::string("error");
+}
+
+TEST(Ros2Bridge, LearnedGesturesOfAModelFileArePublishedAsDetections) {
+  const std::string models = trainModels();
+  if (models.empty()) GTEST_SKIP() << HAMMER_SHARED_DATA_DIR << "/msrc12 is absent";
+  ASSERT_NE(models, "error");
+  // A subject the models never saw.
+  const std::string recording = std::string(HAMMER_SHARED_DATA_DIR) + "/msrc12/P1_1_10_p06.csv";
+  std::vector<live::Event> expected;
+  for (const live::Event& e : gestureFileRun(recording, models)) {
+    if (e.kind == live::EventKind::Detection) expected.push_back(e);
+  }
+  ASSERT_GE(expected.size(), 3u);
+
+  Session s(1, {"--models", models});
+  ASSERT_TRUE(s.markers.waitForMatch(kTimeout)) << s.bridge.log();
+  ASSERT_TRUE(s.handshake()) << s.bridge.log();
+  std::vector<std::vector<skeleton::Skeleton>> messages;
+  for (const skeleton::Skeleton& f : readFrames(recording)) messages.push_back({f});
+  s.publish(messages);
+  ASSERT_TRUE(s.drain()) << s.bridge.log();
+  const int status = s.stop();
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << s.bridge.log();
+  ASSERT_TRUE(s.events.waitFor(kTimeout, [](const auto& got) { return retiredAtEnd(got, "0"); }))
+      << s.bridge.log();
+
+  std::vector<EventMsg> got;
+  for (const EventMsg& e : ofKind(s.events.snapshot(), "detection")) {
+    if (e.label_() != "macarena") got.push_back(e);
+  }
+  ASSERT_EQ(got.size(), expected.size()) << s.bridge.log();
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    SCOPED_TRACE("detection " + std::to_string(i));
+    EXPECT_EQ(got[i].body_id_(), "0");
+    EXPECT_EQ(got[i].label_(), expected[i].label);
+    // The stamps are whole nanoseconds on the wire.
+    EXPECT_NEAR(seconds(got[i]), expected[i].time, 1e-6);
+    EXPECT_NEAR(got[i].confidence_(), expected[i].confidence, 1e-6);
+  }
+  // The Macarena recogniser ran beside the gestures.
+  EXPECT_FALSE(ofKind(s.events.snapshot(), "decision").empty());
 }
 
 }  // namespace
