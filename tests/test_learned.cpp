@@ -319,20 +319,35 @@ void writeRaises(const std::string& path, double scale, int framesPerRaise) {
   w.flush();
 }
 
-}  // namespace
+// A tall person raising the arm quickly and a short one slowly (synthetic,
+// writeRaises), and the "raise" pair learned from both.
+struct Raises {
+  CsvLabels labels;
+  Demonstration tall, shortOne;
+  ModelSet models;
+};
 
-TEST(Training, FromLabelledCsvRecordingsToAPairThatGeneralisesAcrossBodySizes) {
+Raises learnRaises() {
   const std::string dir = ::testing::TempDir();
   writeRaises(dir + "/raise_tall.csv", 1.1, 15);
   writeRaises(dir + "/raise_short.csv", 0.85, 25);
   TrainOptions options;
-  CsvLabels labels;
-  const Demonstration tall = loadDemonstration(dir + "/raise_tall.csv", options, labels);
-  const Demonstration shortOne = loadDemonstration(dir + "/raise_short.csv", options, labels);
+  Raises r;
+  r.tall = loadDemonstration(dir + "/raise_tall.csv", options, r.labels);
+  r.shortOne = loadDemonstration(dir + "/raise_short.csv", options, r.labels);
+  r.models = train({&r.tall, &r.shortOne}, {{r.labels.numberOf("raise"), "raise", true}}, options);
+  return r;
+}
+
+}  // namespace
+
+TEST(Training, FromLabelledCsvRecordingsToAPairThatGeneralisesAcrossBodySizes) {
+  const Raises r = learnRaises();
+  const Demonstration& tall = r.tall;
   EXPECT_EQ(tall.format, DemonstrationFormat::Csv);
   EXPECT_EQ(tall.instances.size(), 6u);
-  EXPECT_EQ(labels.nameOf(tall.instances[0].label), "raise");
-  const ModelSet m = train({&tall, &shortOne}, {{labels.numberOf("raise"), "raise", true}}, options);
+  EXPECT_EQ(r.labels.nameOf(tall.instances[0].label), "raise");
+  const ModelSet& m = r.models;
   std::stringstream file;
   writeModelSet(file, m);
   const ModelSet loaded = readModelSet(file, "memory");
@@ -365,14 +380,7 @@ TEST(Training, FromLabelledCsvRecordingsToAPairThatGeneralisesAcrossBodySizes) {
 }
 
 TEST(GestureRecogniser, DetectsEachRaiseOnceOnAStreamAndIgnoresFramesWithoutTheJoints) {
-  const std::string dir = ::testing::TempDir();
-  writeRaises(dir + "/raise_tall.csv", 1.1, 15);
-  writeRaises(dir + "/raise_short.csv", 0.85, 25);
-  TrainOptions options;
-  CsvLabels labels;
-  const Demonstration tall = loadDemonstration(dir + "/raise_tall.csv", options, labels);
-  const Demonstration shortOne = loadDemonstration(dir + "/raise_short.csv", options, labels);
-  const ModelSet m = train({&tall, &shortOne}, {{labels.numberOf("raise"), "raise", true}}, options);
+  const ModelSet m = learnRaises().models;
 
   // A medium-sized synthetic person raising the arm three times, at a third
   // speed; one frame mid-stream lacks the left shoulder.

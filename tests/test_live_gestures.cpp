@@ -23,6 +23,7 @@
 #include <hammer/learned/training.hpp>
 
 #include "learned_eval.hpp"
+#include "support/text_file.hpp"
 
 namespace HAMMER {
 namespace {
@@ -38,12 +39,7 @@ std::string tempPath(const std::string& name) {
   return ::testing::TempDir() + "hammer_live_gestures_" + std::to_string(::getpid()) + "_" + name;
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::slurp;
 
 // The recordings of MSRC-12 subject @p subject ("p06"), in name order.
 std::vector<std::string> recordingsOf(const std::string& subject) {

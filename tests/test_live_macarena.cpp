@@ -31,6 +31,7 @@
 #include "macarena/nao/nao_models.hpp"
 #include "macarena/runner.hpp"
 #include "macarena_bank.hpp"
+#include "support/text_file.hpp"
 
 namespace HAMMER {
 namespace live {
@@ -250,12 +251,7 @@ TEST(LiveMacarena, TwoPeopleInterleavedGiveThreeAndZeroDetections) {
 
 // ---------------------------------------------------------------- hammer-live itself
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::slurp;
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;

@@ -198,6 +198,30 @@ struct Session {
   /** Stops the bridge; its exit status. */
   int stop() { return bridge.stop(); }
 
+  /**
+   * Publishes @p messages, waits until the bridge has recognised every
+   * frame, stops it (exit status 0) and waits for the retirement of body
+   * @p body at the end of the run, which decides its last interval, as the
+   * end of a file does.
+   */
+  void publishAndStop(const std::vector<std::vector<skeleton::Skeleton>>& messages, const std::string& body) {
+    publish(messages);
+    ASSERT_TRUE(drain()) << bridge.log();
+    const int status = stop();
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << bridge.log();
+    ASSERT_TRUE(events.waitFor(kTimeout, [&](const auto& got) { return retiredAtEnd(got, body); }))
+        << bridge.log();
+  }
+
+  /** Once matched, publishes @p recording, one frame (of body 0) per message, and stops (publishAndStop). */
+  void replay(const std::string& recording) {
+    ASSERT_TRUE(markers.waitForMatch(kTimeout)) << bridge.log();
+    ASSERT_TRUE(handshake()) << bridge.log();
+    std::vector<std::vector<skeleton::Skeleton>> messages;
+    for (const skeleton::Skeleton& f : readFrames(recording)) messages.push_back({f});
+    publishAndStop(messages, "0");
+  }
+
   unsigned domain;
   peer::BridgeProcess bridge;
   peer::Participant participant;
@@ -221,19 +245,9 @@ TEST(Ros2Bridge, RecordingAsAzureKinectMarkersGivesTheFileRunsEvents) {
   peer::Reader<trajectory_msgs::msg::dds_::JointTrajectory_,
                trajectory_msgs::msg::dds_::JointTrajectory_PubSubType>
       trajectories(s.participant, "rt/hammer/joint_trajectory", {true, false, 0});
-  ASSERT_TRUE(s.markers.waitForMatch(kTimeout)) << s.bridge.log();
-  ASSERT_TRUE(s.handshake()) << s.bridge.log();
-
-  std::vector<std::vector<skeleton::Skeleton>> messages;
-  for (const skeleton::Skeleton& f : readFrames(recording)) messages.push_back({f});
-  s.publish(messages);
-  // Every frame recognised before the bridge is stopped: the end of the run
-  // then retires the body (and decides its last interval), as the file's end does.
-  ASSERT_TRUE(s.drain()) << s.bridge.log();
-  const int status = s.stop();
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << s.bridge.log();
-  ASSERT_TRUE(s.events.waitFor(kTimeout, [](const auto& got) { return retiredAtEnd(got, "0"); }))
-      << s.bridge.log();
+  s.replay(recording);
+  if (HasFatalFailure()) return;
+  const std::size_t frames = readFrames(recording).size();
 
   std::vector<EventMsg> got;
   for (const EventMsg& e : s.events.snapshot()) {
@@ -253,11 +267,11 @@ TEST(Ros2Bridge, RecordingAsAzureKinectMarkersGivesTheFileRunsEvents) {
   // Every frame's confidences (the ten pose pairs and the dance model); the
   // Nao imitating every decision.
   const std::vector<EventMsg> decisions = ofKind(got, "decision");
-  EXPECT_TRUE(confidences.waitFor(kTimeout, [&](const auto& all) { return all.size() >= messages.size(); }));
+  EXPECT_TRUE(confidences.waitFor(kTimeout, [&](const auto& all) { return all.size() >= frames; }));
   EXPECT_TRUE(
       trajectories.waitFor(kTimeout, [&](const auto& all) { return all.size() >= decisions.size(); }));
   const auto c = confidences.snapshot();
-  EXPECT_EQ(c.size(), messages.size());
+  EXPECT_EQ(c.size(), frames);
   ASSERT_FALSE(c.empty());
   EXPECT_EQ(c.back().pair_names_().size(), 11u);
   EXPECT_EQ(c.back().values_().size(), 11u);
@@ -453,12 +467,8 @@ TEST(Ros2Bridge, ABodyListThatNoLongerNamesABodyRetiresItAtOnce) {
   ASSERT_TRUE(s.events.waitFor(kTimeout, [&](const auto& got) { return retired2(got) == 1; }))
       << s.bridge.log();
   // Body 1 goes on for 2 s of frame time; body 2 has no bank to time out.
-  s.publish(one);
-  ASSERT_TRUE(s.drain()) << s.bridge.log();
-  const int status = s.stop();
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << s.bridge.log();
-  ASSERT_TRUE(s.events.waitFor(kTimeout, [](const auto& got) { return retiredAtEnd(got, "1"); }))
-      << s.bridge.log();
+  s.publishAndStop(one, "1");
+  if (HasFatalFailure()) return;
 
   // The same frames and the same retirement through a router in this
   // process: the bridge published exactly its decisions.
@@ -543,16 +553,8 @@ TEST(Ros2Bridge, LearnedGesturesOfAModelFileArePublishedAsDetections) {
   ASSERT_GE(expected.size(), 3u);
 
   Session s(1, {"--models", models});
-  ASSERT_TRUE(s.markers.waitForMatch(kTimeout)) << s.bridge.log();
-  ASSERT_TRUE(s.handshake()) << s.bridge.log();
-  std::vector<std::vector<skeleton::Skeleton>> messages;
-  for (const skeleton::Skeleton& f : readFrames(recording)) messages.push_back({f});
-  s.publish(messages);
-  ASSERT_TRUE(s.drain()) << s.bridge.log();
-  const int status = s.stop();
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << s.bridge.log();
-  ASSERT_TRUE(s.events.waitFor(kTimeout, [](const auto& got) { return retiredAtEnd(got, "0"); }))
-      << s.bridge.log();
+  s.replay(recording);
+  if (HasFatalFailure()) return;
 
   std::vector<EventMsg> got;
   for (const EventMsg& e : ofKind(s.events.snapshot(), "detection")) {

@@ -11,4 +11,4 @@ install(TARGETS hammer-live RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The soak program: hammer_live_soak --minutes 60 --bodies 4 (docs/live.md);
 # ctest runs a short one.
 add_executable(hammer_live_soak soak_live.cpp)
-target_link_libraries(hammer_live_soak PRIVATE hammer_live_macarena hammer_build_flags)
+target_link_libraries(hammer_live_soak PRIVATE hammer_live_common hammer_build_flags)

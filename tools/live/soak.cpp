@@ -75,7 +75,9 @@ SoakResult runSoak(const SoakOptions& o) {
   macarena::nao::NaoRobot nao;
   RouterOptions routerOptions;
   routerOptions.maxBodies = o.bodies;
-  BodyRouter router(macarenaBanks(nao, macarena::RecogniserOptions()), sink, routerOptions);
+  BankFactory banks = macarenaBanks(nao, macarena::RecogniserOptions());
+  if (o.extraBanks) banks = combineBanks({banks, o.extraBanks});
+  BodyRouter router(banks, sink, routerOptions);
   SourceOptions sourceOptions;
   sourceOptions.overflow = OverflowPolicy::Block;
   sourceOptions.capacity = 256;

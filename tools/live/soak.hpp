@@ -3,8 +3,8 @@
 /** @file
  * A long simulated stream of several people coming and going through the
  * live pipeline (a pushed source, the router, one Macarena bank per body,
- * the JSON-lines sink), with resident memory sampled along the way; run by
- * hammer_live_soak and by the live benchmark.
+ * and any SoakOptions::extraBanks beside it, the JSON-lines sink), with resident memory sampled along the
+ * way; run by hammer_live_soak and by the live benchmark.
  *
  * People: SoakOptions::bodies at a time, each present for `stay` seconds of
  * simulated time, then gone for `gap` seconds (longer than the router's
@@ -20,6 +20,8 @@
 #include <cstdint>
 #include <string>
 
+#include <hammer/live/router.hpp>
+
 namespace HAMMER {
 namespace live {
 
@@ -31,6 +33,8 @@ struct SoakOptions {
   double gap = 5;            ///< seconds before the next person takes the place
   double warmupMinutes = 5;  ///< simulated minutes before memory is judged
   std::string recording;     ///< frames to replay; empty: the shipped synthetic recording
+  /** Banks run beside each person's Macarena bank (e.g. live::gestureBanks); empty: none. */
+  BankFactory extraBanks;
 };
 
 /** What runSoak() measured. */

@@ -3,7 +3,7 @@
 // (the scenario is described in soak.hpp).
 //
 //   hammer_live_soak [--minutes M] [--bodies N] [--stay S] [--gap S]
-//                    [--warmup-minutes W] [--max-growth-kib K] [--recording FILE]
+//                    [--warmup-minutes W] [--max-growth-kib K] [--recording FILE] [--models FILE]
 //
 // Exit status 0 when resident memory after warm-up never exceeds the
 // warm-up figure by more than K KiB (default 1024) and the dancers were
@@ -18,17 +18,20 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 
 #include <hammer/errors.hpp>
+#include <hammer/learned/model_file.hpp>
 
+#include "gesture_bank.hpp"
 #include "soak.hpp"
 
 namespace {
 
 const char* const kUsage =
     "usage: hammer_live_soak [--minutes M] [--bodies N] [--stay S] [--gap S] [--warmup-minutes W]\n"
-    "                        [--max-growth-kib K] [--recording FILE] [--help]\n"
+    "                        [--max-growth-kib K] [--recording FILE] [--models FILE] [--help]\n"
     "  --minutes M         simulated minutes at 30 Hz (default 60)\n"
     "  --bodies N          people at a time (default 4)\n"
     "  --stay S            seconds each person stays (default 120)\n"
@@ -36,6 +39,7 @@ const char* const kUsage =
     "  --warmup-minutes W  simulated minutes before memory is judged (default 5)\n"
     "  --max-growth-kib K  allowed growth of resident memory after warm-up (default 1024)\n"
     "  --recording FILE    the frames people replay (default: the shipped synthetic recording)\n"
+    "  --models FILE       also run the learned gestures of FILE (hammer-train) for every person\n"
     "exit status: 0 if memory stayed flat after warm-up, 1 if it grew, 2 on bad arguments\n";
 
 bool parse(int argc, char** argv, HAMMER::live::SoakOptions& o, std::size_t& maxGrowthKiB) {
@@ -48,6 +52,11 @@ bool parse(int argc, char** argv, HAMMER::live::SoakOptions& o, std::size_t& max
     const bool number = !value.empty() && *end == '\0' && v >= 0 && v <= 1e6;
     if (arg == "--recording") {
       o.recording = value;
+    } else if (arg == "--models") {
+      // The learned gestures of a hammer-train model file beside the Macarena banks.
+      o.extraBanks = HAMMER::live::gestureBanks(
+          std::make_shared<const HAMMER::learned::ModelSet>(HAMMER::learned::readModelSet(value)),
+          HAMMER::learned::ConfidenceMode::Probabilistic);
     } else if (!number) {
       return false;
     } else if (arg == "--minutes") {
@@ -80,9 +89,14 @@ int main(int argc, char** argv) {
   }
   HAMMER::live::SoakOptions o;
   std::size_t maxGrowthKiB = 1024;
-  if (!parse(argc, argv, o, maxGrowthKiB)) {
-    std::fputs(kUsage, stderr);
-    return 2;
+  try {
+    if (!parse(argc, argv, o, maxGrowthKiB)) {
+      std::fputs(kUsage, stderr);
+      return 2;
+    }
+  } catch (const HAMMER::Error& e) {  // a model file that cannot be read
+    std::fprintf(stderr, "hammer_live_soak: %s\n", e.what());
+    return 1;
   }
   std::printf("hammer_live_soak: %g simulated minutes, %zu bodies at a time, stay %g s, gap %g s\n",
               o.minutes, o.bodies, o.stay, o.gap);
