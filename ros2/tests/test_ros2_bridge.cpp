@@ -173,10 +173,12 @@ struct Session {
    * its events published.
    */
   bool drain() {
+    // Counted from what was reported before: a session may drain more than once.
+    const std::size_t before = reported(kLastProbe);
     MarkerArray last = probe(kLastProbe);
     markers.write(last);
     return peer::retryUntil(
-        kTimeout, [] {}, [&] { return reported(kLastProbe) == 1; });
+        kTimeout, [] {}, [&] { return reported(kLastProbe) == before + 1; });
   }
   static constexpr int kFirstProbe = 99;
   static constexpr int kLastProbe = 98;
