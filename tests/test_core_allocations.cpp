@@ -299,11 +299,15 @@ TEST_P(CoreAllocations, KeptInputCostsOneViewPerStep) {
   EXPECT_EQ(allocationsOfSteps(*core, states, {}, 0, steps), counted);
 }
 
-// The string API on a fresh Signals and State every step allocates, but only
-// in the models: the count per step is fixed.
-TEST_P(CoreAllocations, AllocationsPerStepAreDeterministic) {
+// The paper's string API, a new Signals and State every step (as the README
+// writes a model): make() reuses the storage of those the Core released, so
+// one thread allocates nothing at all; with the pool, a State released on
+// another thread than the one that makes the next may cost an allocation,
+// never more than the two objects a pair makes per step.
+TEST_P(CoreAllocations, PaperStyleModelsReuseReleasedStorage) {
   Core::Ptr core = makeCore();
-  for (std::size_t p = 0; p < 8; ++p) {
+  const std::size_t pairs = 8;
+  for (std::size_t p = 0; p < pairs; ++p) {
     const std::string name = "fresh" + std::to_string(p);
     const StringVector aspects = subscriptionsOf(p);
     core->registerPair(SimpleInverseModel::make(name, aspects,
@@ -320,10 +324,83 @@ TEST_P(CoreAllocations, AllocationsPerStepAreDeterministic) {
                        }));
   }
   const std::vector<State::KPtr> states = makeStates(16, 0.0);
-  const std::uint64_t first = allocationsOfSteps(*core, states, {}, 3, 100);
-  const std::uint64_t second = allocationsOfSteps(*core, states, {}, 0, 100);
-  EXPECT_GT(first, 0u);
-  EXPECT_EQ(first, second);
+  const std::size_t steps = 100;
+  const std::uint64_t counted = allocationsOfSteps(*core, states, {}, 3, steps);
+  if (GetParam().threads == 1) {
+    EXPECT_EQ(counted, 0u);
+  } else {
+    EXPECT_LE(counted, 2 * pairs * steps);
+  }
+}
+
+/** A pair on typed handles: prediction = current, confidence = -sum |error|. */
+class TypedCopy : public TypedPair {
+ public:
+  TypedCopy(const std::string& name, const StringVector& aspects) : TypedPair(name) {
+    for (const std::string& a : aspects) {
+      aspects_.push_back(subscribe<double>(a));
+      commands_.push_back(command<double>(a));
+    }
+  }
+
+ protected:
+  void inverse(const StateView& current, const StateView*, const DependencyView&,
+               const CommandBuffer& out) override {
+    for (std::size_t k = 0; k < aspects_.size(); ++k) out[commands_[k]] = current[aspects_[k]];
+  }
+  void forward(const StateView&, const CommandBuffer& in, const StateBuffer& next) override {
+    for (std::size_t k = 0; k < aspects_.size(); ++k) next[aspects_[k]] = in[commands_[k]];
+  }
+  double confidence(const StateView& actual, const StateView& predicted) override {
+    double sum = 0.0;
+    for (const Aspect<double>& a : aspects_) sum -= std::fabs(actual[a] - predicted[a]);
+    return sum;
+  }
+
+ private:
+  std::vector<Aspect<double>> aspects_;
+  std::vector<Command<double>> commands_;
+};
+
+// Typed pairs write commands and predictions into the Core's buffers: no
+// allocation at all, whatever the threads.
+TEST_P(CoreAllocations, TypedPairsAllocateNothing) {
+  Core::Ptr core = makeCore();
+  for (std::size_t p = 0; p < 8; ++p)
+    core->registerPair(boost::make_shared<TypedCopy>("typed" + std::to_string(p), subscriptionsOf(p)));
+  const std::vector<State::KPtr> states = makeStates(16, 0.0);
+  const std::vector<State::KPtr> targets = makeStates(16, 1.0);
+  EXPECT_EQ(allocationsOfSteps(*core, states, targets, 3, 300), 0u);
+}
+
+// A prediction a model keeps is never recycled under it: make() reuses only
+// what nobody holds.
+TEST_P(CoreAllocations, KeptPredictionNeverChanges) {
+  Core::Ptr core = makeCore();
+  const StringVector aspects = subscriptionsOf(0);
+  std::vector<State::KPtr> kept;
+  core->registerPair(SimpleInverseModel::make("keeps", aspects,
+                                              [aspects](const State::KPtr& current, const State::KPtr&) {
+                                                Signals::Ptr s = Signals::make();
+                                                for (const std::string& a : aspects)
+                                                  s->put(a, current->get<double>(a));
+                                                return Signals::KPtr(s);
+                                              }),
+                     SimpleForwardModel::make("keeps", [aspects, &kept](const Signals::KPtr& signals) {
+                       State::Ptr p = State::make();
+                       for (const std::string& a : aspects) p->put(a, signals->get<double>(a) + 1.0);
+                       kept.push_back(p);
+                       return State::KPtr(p);
+                     }));
+  core->setConfidenceFunction([](const std::string&, const State&, const State&) { return 0.0; });
+  const std::vector<State::KPtr> states = makeStates(16, 0.0);
+  for (std::size_t t = 0; t < 40; ++t) core->step(states[t % states.size()]);
+  ASSERT_EQ(kept.size(), 40u);
+  for (std::size_t t = 0; t < kept.size(); ++t) {
+    ASSERT_EQ(kept[t]->size(), aspects.size());
+    for (const std::string& a : aspects)
+      EXPECT_EQ(kept[t]->get<double>(a), states[t % states.size()]->get<double>(a) + 1.0) << t << ' ' << a;
+  }
 }
 
 }  // namespace
