@@ -87,13 +87,13 @@ add_library(hammer_ros2 STATIC
 add_library(hammer::ros2 ALIAS hammer_ros2)
 target_include_directories(hammer_ros2 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hammer_ros2
-  PUBLIC hammer_live_macarena hammer_live hammer_macarena_nao hammer_skeleton hammer CycloneDDS::ddsc
+  PUBLIC hammer_live_common hammer_live_macarena hammer_live hammer_macarena_nao hammer_skeleton hammer CycloneDDS::ddsc
   PRIVATE hammer_ros2_types hammer_build_flags)
 
 
 
 add_executable(hammer-ros2 src/main.cpp)
-target_link_libraries(hammer-ros2 PRIVATE hammer_ros2 hammer_live_common hammer_build_flags)
+target_link_libraries(hammer-ros2 PRIVATE hammer_ros2 hammer_build_flags)
 install(TARGETS hammer-ros2 RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # ----------------------------------------------------------------------- tests

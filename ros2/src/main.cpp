@@ -60,8 +60,8 @@ const std::string kUsage =
         "or\n"
         "                           a learned gesture labelled with its name), entered, retired, rejected\n"
         "                           (input that could not be used) and notice\n"
-        "  /hammer/confidences      hammer_msgs/msg/Confidences          every Macarena pair's confidence,\n"
-        "                           per frame\n"
+        "  /hammer/confidences      hammer_msgs/msg/Confidences          per frame: every Macarena pair's\n"
+        "                           confidence and, in a message of its own, every learned pair's score\n"
         "  /hammer/joint_trajectory trajectory_msgs/msg/JointTrajectory  the Nao imitating each decision\n"
         "  ros_discovery_info       rmw_dds_common/msg/ParticipantEntitiesInfo (so ros2 node list shows it)\n"
         "QoS: reliable, volatile, keep last 10 (ROS 2's default profile), the skeleton input keep last 100\n"
@@ -178,8 +178,14 @@ int run(const Arguments& args) {
   sink.add(counter);
   if (imitation) sink.add(*imitation);
   sink.add(textSink);
+  live::BankFactory gestures;
+  if (recognisers.models()) {
+    gestures = ros2::rosGestureBanks(recognisers.models(), recognisers.gestureMode(),
+                                     bridge.confidencesWriter(), bridge.bodyIds());
+  }
   live::BodyRouter router(recognisers.banks(ros2::rosBanks(recognisers.robot(), recognisers.macarenaOptions(),
-                                                           bridge.confidencesWriter(), bridge.bodyIds())),
+                                                           bridge.confidencesWriter(), bridge.bodyIds()),
+                                            gestures),
                           sink, args.recognisers.router);
 
   const std::string input = args.bridge.input == ros2::InputKind::Markers

@@ -1,24 +1,21 @@
 #include "recognition.hpp"
 
+#include <hammer/errors.hpp>
+
 #include "macarena/macarena.hpp"
 #include "macarena/nao/nao_kinematics.hpp"
 
 namespace HAMMER {
 namespace ros2 {
 
-ConfidenceBank::ConfidenceBank(std::int64_t body, std::unique_ptr<live::MacarenaBank> bank,
+ConfidenceBank::ConfidenceBank(std::int64_t body, std::unique_ptr<live::BodyBank> bank, Reader read,
                                ConfidencesWriter& writer, BodyIds& ids)
-    : bank_(std::move(bank)), writer_(writer), body_(ids.toRos(body)) {}
+    : bank_(std::move(bank)), read_(std::move(read)), writer_(writer), body_(ids.toRos(body)) {}
 
 void ConfidenceBank::frame(const live::Frame& frame, live::EventSink& sink) {
+  // A frame the bank cannot use throws here: nothing is published for it.
   bank_->frame(frame, sink);
-  const ConfidenceMap confidences = bank_->recogniser().core().confidences();
-  names_.clear();
-  values_.clear();
-  for (const auto& c : confidences) {
-    names_.push_back(c.first);
-    values_.push_back(c.second);
-  }
+  read_(names_, values_);
   writer_.publish(body_, frame.skeleton.time, names_, values_, "");
 }
 
@@ -29,7 +26,34 @@ live::BankFactory rosBanks(macarena::RobotPairs& robot, const macarena::Recognis
   return [&robot, options, confidences, &ids](std::int64_t body) -> std::unique_ptr<live::BodyBank> {
     std::unique_ptr<live::MacarenaBank> bank(new live::MacarenaBank(body, robot, options));
     if (confidences == nullptr) return std::unique_ptr<live::BodyBank>(std::move(bank));
-    return std::unique_ptr<live::BodyBank>(new ConfidenceBank(body, std::move(bank), *confidences, ids));
+    const live::MacarenaBank* macarena = bank.get();
+    const auto read = [macarena](std::vector<std::string>& names, std::vector<double>& values) {
+      names.clear();
+      values.clear();
+      for (const auto& c : macarena->recogniser().core().confidences()) {
+        names.push_back(c.first);
+        values.push_back(c.second);
+      }
+    };
+    return std::unique_ptr<live::BodyBank>(
+        new ConfidenceBank(body, std::move(bank), read, *confidences, ids));
+  };
+}
+
+live::BankFactory rosGestureBanks(std::shared_ptr<const learned::ModelSet> models,
+                                  learned::ConfidenceMode mode, ConfidencesWriter* confidences,
+                                  BodyIds& ids) {
+  if (confidences == nullptr) return live::gestureBanks(models, mode);
+  if (!models) throw UsageError("rosGestureBanks needs a model set");
+  return [models, mode, confidences, &ids](std::int64_t body) -> std::unique_ptr<live::BodyBank> {
+    std::unique_ptr<live::GestureBank> bank(new live::GestureBank(body, *models, mode));
+    const live::GestureBank* gestures = bank.get();
+    const auto read = [gestures](std::vector<std::string>& names, std::vector<double>& values) {
+      names = gestures->recogniser().names();
+      values = gestures->recogniser().scores();
+    };
+    return std::unique_ptr<live::BodyBank>(
+        new ConfidenceBank(body, std::move(bank), read, *confidences, ids));
   };
 }
 

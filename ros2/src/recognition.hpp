@@ -1,12 +1,15 @@
 #pragma once
 
 /** @file
- * What hammer-ros2 adds around the live Macarena recogniser:
+ * What hammer-ros2 adds around the live recognisers:
  *
- * - ConfidenceBank wraps a body's live::MacarenaBank and, after each of the
- *   body's frames, publishes every pair's confidence on /hammer/confidences
- *   (the confidence accumulated over the decision interval so far: the
- *   interval rule resets it after each decision);
+ * - ConfidenceBank wraps a body's bank and, after each of the body's
+ *   frames, publishes its pairs' scores on /hammer/confidences: for the
+ *   live::MacarenaBank every pair's confidence (accumulated over the
+ *   decision interval so far: the interval rule resets it after each
+ *   decision), for the live::GestureBank every learned pair's score (the
+ *   posterior over the pairs, or the additive evidence), so that a
+ *   subscriber sees a gesture coming before it is detected;
  * - ImitationSink turns each decision into the Nao's joint trajectory: the
  *   joints of the pose decided for each arm (macarena::nao::poseJoints), in
  *   NAOqi's names, one point reached after one decision interval.
@@ -15,6 +18,7 @@
  */
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,6 +26,7 @@
 #include <hammer/live/events.hpp>
 #include <hammer/live/router.hpp>
 
+#include "gesture_bank.hpp"
 #include "macarena_bank.hpp"
 #include "markers.hpp"
 #include "messages.hpp"
@@ -29,17 +34,20 @@
 namespace HAMMER {
 namespace ros2 {
 
-/** A body's Macarena bank that also publishes its pairs' confidences. */
+/** A body's bank that also publishes its pairs' scores after each frame it used. */
 class ConfidenceBank : public live::BodyBank {
  public:
-  /** @p writer and @p ids must outlive the bank. */
-  ConfidenceBank(std::int64_t body, std::unique_ptr<live::MacarenaBank> bank, ConfidencesWriter& writer,
-                 BodyIds& ids);
+  /** Reads the pairs' names and scores from the bank, after a frame. */
+  typedef std::function<void(std::vector<std::string>& names, std::vector<double>& values)> Reader;
+  /** @p writer and @p ids must outlive the bank; @p read reads @p bank. */
+  ConfidenceBank(std::int64_t body, std::unique_ptr<live::BodyBank> bank, Reader read,
+                 ConfidencesWriter& writer, BodyIds& ids);
   void frame(const live::Frame& frame, live::EventSink& sink) override;
   void retire(live::EventSink& sink) override;
 
  private:
-  std::unique_ptr<live::MacarenaBank> bank_;
+  std::unique_ptr<live::BodyBank> bank_;
+  Reader read_;
   ConfidencesWriter& writer_;
   std::string body_;
   std::vector<std::string> names_;
@@ -52,6 +60,13 @@ class ConfidenceBank : public live::BodyBank {
  */
 live::BankFactory rosBanks(macarena::RobotPairs& robot, const macarena::RecogniserOptions& options,
                            ConfidencesWriter* confidences, BodyIds& ids);
+
+/**
+ * Banks for BodyRouter: the learned gestures of @p models (not null),
+ * wrapped in a ConfidenceBank when @p confidences is not null.
+ */
+live::BankFactory rosGestureBanks(std::shared_ptr<const learned::ModelSet> models,
+                                  learned::ConfidenceMode mode, ConfidencesWriter* confidences, BodyIds& ids);
 
 /** Publishes the Nao's imitation of every decision (see the file comment). */
 class ImitationSink : public live::EventSink {

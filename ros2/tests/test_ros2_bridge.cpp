@@ -555,6 +555,8 @@ TEST(Ros2Bridge, LearnedGesturesOfAModelFileArePublishedAsDetections) {
   ASSERT_GE(expected.size(), 3u);
 
   Session s(1, {"--models", models});
+  peer::Reader<hammer_msgs::msg::dds_::Confidences_, hammer_msgs::msg::dds_::Confidences_PubSubType>
+      confidences(s.participant, "rt/hammer/confidences", {true, false, 0});
   s.replay(recording);
   if (HasFatalFailure()) return;
 
@@ -573,6 +575,41 @@ TEST(Ros2Bridge, LearnedGesturesOfAModelFileArePublishedAsDetections) {
   }
   // The Macarena recogniser ran beside the gestures.
   EXPECT_FALSE(ofKind(s.events.snapshot(), "decision").empty());
+
+  // After every frame, one Confidences message of the Macarena pairs and
+  // one of the learned pairs: the posterior over the null pair and the six
+  // gestures, which sums to 1 and at each detection has the detected
+  // gesture ahead of every other pair.
+  const learned::ModelSet set = learned::readModelSet(models);
+  const std::size_t frames = readFrames(recording).size();
+  ASSERT_TRUE(confidences.waitFor(kTimeout, [&](const auto& all) { return all.size() >= 2 * frames; }));
+  std::vector<hammer_msgs::msg::dds_::Confidences_> posteriors;
+  for (const auto& c : confidences.snapshot()) {
+    if (c.pair_names_().size() == set.gestures.size() + 1 && c.pair_names_()[0] == set.null.name)
+      posteriors.push_back(c);
+  }
+  ASSERT_EQ(posteriors.size(), frames);
+  for (std::size_t g = 0; g < set.gestures.size(); ++g)
+    EXPECT_EQ(posteriors[0].pair_names_()[g + 1], set.gestures[g].name);
+  std::size_t matched = 0;
+  for (const auto& p : posteriors) {
+    double sum = 0;
+    for (double v : p.values_()) sum += v;
+    EXPECT_NEAR(sum, 1.0, 1e-9);
+    const double stamp =
+        static_cast<double>(p.header_().stamp_().sec_()) + p.header_().stamp_().nanosec_() / 1e9;
+    for (const live::Event& e : expected) {
+      if (std::fabs(e.time - stamp) > 1e-6) continue;
+      ++matched;
+      const auto& names = p.pair_names_();
+      const std::size_t fired = std::size_t(std::find(names.begin(), names.end(), e.label) - names.begin());
+      ASSERT_LT(fired, names.size());
+      EXPECT_NEAR(p.values_()[fired], e.confidence, 1e-6);
+      EXPECT_EQ(std::size_t(std::max_element(p.values_().begin(), p.values_().end()) - p.values_().begin()),
+                fired);
+    }
+  }
+  EXPECT_EQ(matched, expected.size());
 }
 
 }  // namespace

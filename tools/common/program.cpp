@@ -107,10 +107,10 @@ Recognisers::Recognisers(const RecogniserSettings& settings) : settings_(setting
   }
 }
 
-BankFactory Recognisers::banks(const BankFactory& macarena) {
+BankFactory Recognisers::banks(const BankFactory& macarena, const BankFactory& gestures) {
   std::vector<BankFactory> factories;
   if (settings_.macarena) factories.push_back(macarena ? macarena : macarenaBanks(robot_, macarena_));
-  if (models_) factories.push_back(gestureBanks(models_, settings_.gestureMode));
+  if (models_) factories.push_back(gestures ? gestures : gestureBanks(models_, settings_.gestureMode));
   return combineBanks(factories);
 }
 

@@ -115,14 +115,17 @@ class Recognisers {
   const macarena::RecogniserOptions& macarenaOptions() const { return macarena_; }
   /** The learned models; null without --models. */
   const std::shared_ptr<const learned::ModelSet>& models() const { return models_; }
+  /** How the learned gestures decide (--gesture-mode). */
+  learned::ConfidenceMode gestureMode() const { return settings_.gestureMode; }
 
   /**
    * The bank factory for BodyRouter: @p macarena (the program's own
    * Macarena banks; empty: live::macarenaBanks) unless the Macarena
-   * recogniser is off, then the learned gestures, one bank per body
+   * recogniser is off, then, with a model file, @p gestures (the program's
+   * own; empty: live::gestureBanks), one bank of each per body
    * (live::combineBanks).
    */
-  BankFactory banks(const BankFactory& macarena = BankFactory());
+  BankFactory banks(const BankFactory& macarena = BankFactory(), const BankFactory& gestures = BankFactory());
 
   /** One line for the banner: what runs, e.g. "Nao Macarena recogniser (decision every 0.500 s of frame time)
    * and 6 learned gestures of m.txt (probabilistic)". */
