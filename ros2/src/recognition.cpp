@@ -40,7 +40,7 @@ live::BankFactory rosBanks(macarena::RobotPairs& robot, const macarena::Recognis
   };
 }
 
-live::BankFactory rosGestureBanks(std::shared_ptr<const learned::ModelSet> models,
+live::BankFactory rosGestureBanks(const std::shared_ptr<const learned::ModelSet>& models,
                                   learned::ConfidenceMode mode, ConfidencesWriter* confidences,
                                   BodyIds& ids) {
   if (confidences == nullptr) return live::gestureBanks(models, mode);

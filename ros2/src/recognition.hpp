@@ -65,7 +65,7 @@ live::BankFactory rosBanks(macarena::RobotPairs& robot, const macarena::Recognis
  * Banks for BodyRouter: the learned gestures of @p models (not null),
  * wrapped in a ConfidenceBank when @p confidences is not null.
  */
-live::BankFactory rosGestureBanks(std::shared_ptr<const learned::ModelSet> models,
+live::BankFactory rosGestureBanks(const std::shared_ptr<const learned::ModelSet>& models,
                                   learned::ConfidenceMode mode, ConfidencesWriter* confidences, BodyIds& ids);
 
 /** Publishes the Nao's imitation of every decision (see the file comment). */

@@ -33,7 +33,8 @@ void GestureBank::frame(const Frame& frame, EventSink& sink) {
   sink.event(event_);
 }
 
-BankFactory gestureBanks(std::shared_ptr<const learned::ModelSet> models, learned::ConfidenceMode mode) {
+BankFactory gestureBanks(const std::shared_ptr<const learned::ModelSet>& models,
+                         learned::ConfidenceMode mode) {
   if (!models) throw UsageError("gestureBanks needs a model set");
   return [models, mode](std::int64_t body) -> std::unique_ptr<BodyBank> {
     return std::unique_ptr<BodyBank>(new GestureBank(body, *models, mode));

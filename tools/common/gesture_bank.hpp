@@ -55,7 +55,8 @@ class GestureBank : public BodyBank {
 const char* toString(learned::ConfidenceMode mode);
 
 /** A factory of GestureBank for BodyRouter; the banks share nothing but @p models, which must not be null. */
-BankFactory gestureBanks(std::shared_ptr<const learned::ModelSet> models, learned::ConfidenceMode mode);
+BankFactory gestureBanks(const std::shared_ptr<const learned::ModelSet>& models,
+                         learned::ConfidenceMode mode);
 
 }  // namespace live
 }  // namespace HAMMER
