@@ -8,9 +8,11 @@
 //
 // Expected output beside a tracker that publishes /body_tracking_data:
 //
-//   hammer-ros2: node /hammer_ros2 on DDS domain 0, reading visualization_msgs/MarkerArray from
-//   /body_tracking_data body 1 entered at 1.00 s body 1  decision 0  1.00-1.47 s  (resting, resting)
-//   confidence 0.97
+//   hammer-ros2: node /hammer_ros2 on DDS domain 0, Nao Macarena recogniser (decision every 0.500 s
+//     of frame time), reading visualization_msgs/MarkerArray from /body_tracking_data, events on
+//     /hammer/events
+//   body 1 entered at 1.00 s
+//   body 1  decision 0  1.00-1.47 s  (resting, resting)  confidence 0.97
 //   ...
 //   hammer-ros2: 1446 messages, 1446 frames, 1 bodies, 96 decisions, 3 detections; latency ...
 //
