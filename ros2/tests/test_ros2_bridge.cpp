@@ -10,14 +10,24 @@
 // 2. Malformed and out-of-range input (NaN positions, unknown joint ids,
 //    bad stamps, a body that vanishes mid-dance) is reported on
 //    /hammer/events and the bridge goes on.
+// 3. A ROS4HRI body list (/humans/bodies/tracked) that no longer names a
+//    body retires it at once, without waiting for its absence time.
+// 4. With --models, the learned gestures of a model file that hammer-train
+//    builds from some MSRC-12 subjects (HAMMER_SHARED_DATA_DIR; skipped
+//    without it), on a recording of a subject the models never saw sent as
+//    markers, are published as detections labelled with the gesture's name:
+//    exactly those of the file run of the same banks.
 //
 // Every bridge process is stopped by its test (BridgeProcess).
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <limits>
 #include <memory>
 #include <string>
@@ -32,6 +42,7 @@
 
 #include "bridge_process.hpp"
 #include "fastdds_peer.hpp"
+#include "gesture_bank.hpp"
 #include "macarena/nao/nao_kinematics.hpp"
 #include "macarena/nao/nao_models.hpp"
 #include "macarena/runner.hpp"
@@ -39,6 +50,7 @@
 
 #include "Confidences_PubSubTypes.h"
 #include "Event_PubSubTypes.h"
+#include "IdsList_PubSubTypes.h"
 #include "JointTrajectory_PubSubTypes.h"
 #include "MarkerArray_PubSubTypes.h"
 #include "ParticipantEntitiesInfo_PubSubTypes.h"
@@ -50,6 +62,7 @@ using namespace HAMMER;
 namespace peer = ros2::peer;
 using EventMsg = hammer_msgs::msg::dds_::Event_;
 using MarkerArray = visualization_msgs::msg::dds_::MarkerArray_;
+using IdsList = hri_msgs::msg::dds_::IdsList_;
 
 constexpr auto kTimeout = 20s;
 // Frames are sent every 2 ms: 15 times real time, with the stamps of 30 Hz.
@@ -68,6 +81,18 @@ std::vector<live::Event> fileRun(const std::string& path) {
   macarena::nao::NaoRobot robot;
   Collect collect;
   live::BodyRouter router(live::macarenaBanks(robot, macarena::RecogniserOptions()), collect);
+  live::run(source, router, collect);
+  return collect.events;
+}
+
+// The file run of the learned gestures of @p models alone.
+std::vector<live::Event> gestureFileRun(const std::string& path, const std::string& models) {
+  live::RecordingSource source(path);
+  Collect collect;
+  live::BodyRouter router(
+      live::gestureBanks(std::make_shared<const learned::ModelSet>(learned::readModelSet(models)),
+                         learned::ConfidenceMode::Probabilistic),
+      collect);
   live::run(source, router, collect);
   return collect.events;
 }
@@ -148,10 +173,12 @@ struct Session {
    * its events published.
    */
   bool drain() {
+    // Counted from what was reported before: a session may drain more than once.
+    const std::size_t before = reported(kLastProbe);
     MarkerArray last = probe(kLastProbe);
     markers.write(last);
     return peer::retryUntil(
-        kTimeout, [] {}, [&] { return reported(kLastProbe) == 1; });
+        kTimeout, [] {}, [&] { return reported(kLastProbe) == before + 1; });
   }
   static constexpr int kFirstProbe = 99;
   static constexpr int kLastProbe = 98;
@@ -172,6 +199,30 @@ struct Session {
 
   /** Stops the bridge; its exit status. */
   int stop() { return bridge.stop(); }
+
+  /**
+   * Publishes @p messages, waits until the bridge has recognised every
+   * frame, stops it (exit status 0) and waits for the retirement of body
+   * @p body at the end of the run, which decides its last interval, as the
+   * end of a file does.
+   */
+  void publishAndStop(const std::vector<std::vector<skeleton::Skeleton>>& messages, const std::string& body) {
+    publish(messages);
+    ASSERT_TRUE(drain()) << bridge.log();
+    const int status = stop();
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << bridge.log();
+    ASSERT_TRUE(events.waitFor(kTimeout, [&](const auto& got) { return retiredAtEnd(got, body); }))
+        << bridge.log();
+  }
+
+  /** Once matched, publishes @p recording, one frame (of body 0) per message, and stops (publishAndStop). */
+  void replay(const std::string& recording) {
+    ASSERT_TRUE(markers.waitForMatch(kTimeout)) << bridge.log();
+    ASSERT_TRUE(handshake()) << bridge.log();
+    std::vector<std::vector<skeleton::Skeleton>> messages;
+    for (const skeleton::Skeleton& f : readFrames(recording)) messages.push_back({f});
+    publishAndStop(messages, "0");
+  }
 
   unsigned domain;
   peer::BridgeProcess bridge;
@@ -196,19 +247,9 @@ TEST(Ros2Bridge, RecordingAsAzureKinectMarkersGivesTheFileRunsEvents) {
   peer::Reader<trajectory_msgs::msg::dds_::JointTrajectory_,
                trajectory_msgs::msg::dds_::JointTrajectory_PubSubType>
       trajectories(s.participant, "rt/hammer/joint_trajectory", {true, false, 0});
-  ASSERT_TRUE(s.markers.waitForMatch(kTimeout)) << s.bridge.log();
-  ASSERT_TRUE(s.handshake()) << s.bridge.log();
-
-  std::vector<std::vector<skeleton::Skeleton>> messages;
-  for (const skeleton::Skeleton& f : readFrames(recording)) messages.push_back({f});
-  s.publish(messages);
-  // Every frame recognised before the bridge is stopped: the end of the run
-  // then retires the body (and decides its last interval), as the file's end does.
-  ASSERT_TRUE(s.drain()) << s.bridge.log();
-  const int status = s.stop();
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << s.bridge.log();
-  ASSERT_TRUE(s.events.waitFor(kTimeout, [](const auto& got) { return retiredAtEnd(got, "0"); }))
-      << s.bridge.log();
+  s.replay(recording);
+  if (HasFatalFailure()) return;
+  const std::size_t frames = readFrames(recording).size();
 
   std::vector<EventMsg> got;
   for (const EventMsg& e : s.events.snapshot()) {
@@ -228,11 +269,11 @@ TEST(Ros2Bridge, RecordingAsAzureKinectMarkersGivesTheFileRunsEvents) {
   // Every frame's confidences (the ten pose pairs and the dance model); the
   // Nao imitating every decision.
   const std::vector<EventMsg> decisions = ofKind(got, "decision");
-  EXPECT_TRUE(confidences.waitFor(kTimeout, [&](const auto& all) { return all.size() >= messages.size(); }));
+  EXPECT_TRUE(confidences.waitFor(kTimeout, [&](const auto& all) { return all.size() >= frames; }));
   EXPECT_TRUE(
       trajectories.waitFor(kTimeout, [&](const auto& all) { return all.size() >= decisions.size(); }));
   const auto c = confidences.snapshot();
-  EXPECT_EQ(c.size(), messages.size());
+  EXPECT_EQ(c.size(), frames);
   ASSERT_FALSE(c.empty());
   EXPECT_EQ(c.back().pair_names_().size(), 11u);
   EXPECT_EQ(c.back().values_().size(), 11u);
@@ -381,6 +422,194 @@ TEST(Ros2Bridge, MalformedInputIsReportedAndTheBridgeGoesOn) {
   for (const EventMsg& e : ofKind(all, "decision")) body2Decisions += e.body_id_() == "2";
   EXPECT_GT(body2Decisions, 30u);
   EXPECT_FALSE(retiredAtEnd(all, "2"));
+}
+
+TEST(Ros2Bridge, ABodyListThatNoLongerNamesABodyRetiresItAtOnce) {
+  const std::vector<skeleton::Skeleton> frames = readFrames(macarena::defaultRecordingPath());
+  ASSERT_GT(frames.size(), 300u);
+  Session s(0, {"--absence", "5"});
+  peer::Writer<IdsList, hri_msgs::msg::dds_::IdsList_PubSubType> bodies(
+      s.participant, "rt/humans/bodies/tracked", {true, false, 10});
+  ASSERT_TRUE(s.markers.waitForMatch(kTimeout)) << s.bridge.log();
+  ASSERT_TRUE(bodies.waitForMatch(kTimeout)) << s.bridge.log();
+  ASSERT_TRUE(s.handshake()) << s.bridge.log();
+  const auto list = [&](const std::vector<std::string>& ids) {
+    IdsList l;
+    l.ids_(ids);
+    bodies.write(l);
+  };
+  list({"1", "2"});
+
+  // Bodies 1 and 2 for 4 s of frame time, then the list drops body 2 and
+  // body 1 goes on to 6 s.
+  std::vector<std::vector<skeleton::Skeleton>> both, one;
+  for (skeleton::Skeleton f : frames) {
+    if (f.time >= 6.0) break;
+    f.body = 1;
+    if (f.time >= 4.0) {
+      one.push_back({f});
+      continue;
+    }
+    skeleton::Skeleton other = f;
+    other.body = 2;
+    both.push_back({f, other});
+  }
+  ASSERT_FALSE(both.empty());
+  ASSERT_FALSE(one.empty());
+  const double lastOfBody2 = both.back()[1].time;
+  s.publish(both);
+  ASSERT_TRUE(s.drain()) << s.bridge.log();
+  list({"1"});
+  const auto retired2 = [](const std::vector<EventMsg>& got) {
+    std::size_t n = 0;
+    for (const EventMsg& e : got) n += e.kind_() == "retired" && e.body_id_() == "2";
+    return n;
+  };
+  // Retired on the list alone: no frame of either body came since.
+  ASSERT_TRUE(s.events.waitFor(kTimeout, [&](const auto& got) { return retired2(got) == 1; }))
+      << s.bridge.log();
+  // Body 1 goes on for 2 s of frame time; body 2 has no bank to time out.
+  s.publishAndStop(one, "1");
+  if (HasFatalFailure()) return;
+
+  // The same frames and the same retirement through a router in this
+  // process: the bridge published exactly its decisions.
+  Collect local;
+  macarena::nao::NaoRobot robot;
+  live::RouterOptions options;
+  options.absence = 5;
+  live::BodyRouter router(live::macarenaBanks(robot, macarena::RecogniserOptions()), local, options);
+  live::Frame frame;
+  for (const auto& message : both) {
+    for (const skeleton::Skeleton& f : message) {
+      frame.skeleton = f;
+      router.push(frame);
+    }
+  }
+  ASSERT_TRUE(router.retire(2));
+  for (const auto& message : one) {
+    frame.skeleton = message[0];
+    router.push(frame);
+  }
+  router.finish();
+
+  const std::vector<EventMsg> all = s.events.snapshot();
+  EXPECT_EQ(retired2(all), 1u);
+  std::vector<EventMsg> decisions;
+  for (const EventMsg& e : all) {
+    if (e.kind_() == "retired" && e.body_id_() == "2") {
+      EXPECT_EQ(e.label_(), "requested");
+      EXPECT_NEAR(seconds(e), lastOfBody2, 1e-6);
+    }
+    if (e.kind_() == "decision") decisions.push_back(e);
+  }
+  ASSERT_EQ(decisions.size(), local.events.size()) << s.bridge.log();
+  std::size_t body2 = 0;
+  for (std::size_t i = 0; i < decisions.size(); ++i) {
+    EXPECT_EQ(decisions[i].body_id_(), std::to_string(local.events[i].body)) << "decision " << i;
+    EXPECT_EQ(decisions[i].label_(), local.events[i].label) << "decision " << i;
+    EXPECT_NEAR(seconds(decisions[i]), local.events[i].time, 1e-6) << "decision " << i;
+    body2 += decisions[i].body_id_() == "2";
+  }
+  // Body 2 decided up to its retirement, never after.
+  EXPECT_GE(body2, 7u);
+  for (const EventMsg& e : decisions) {
+    if (e.body_id_() == "2") {
+      EXPECT_LE(seconds(e), lastOfBody2 + 1e-6);
+    }
+  }
+}
+
+// Trains the model file of the gesture test from subjects p02, p04 and p05
+// with hammer-train; empty if the data is not there.
+std::string trainModels() {
+  const std::string dir = std::string(HAMMER_SHARED_DATA_DIR) + "/msrc12";
+  if (!std::filesystem::is_directory(dir)) return "";
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    for (const char* subject : {"_p02.csv", "_p04.csv", "_p05.csv"}) {
+      if (name.size() > 8 && name.compare(name.size() - 8, 8, subject) == 0)
+        files.push_back(e.path().string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  const std::string models =
+      ::testing::TempDir() + "hammer_ros2_models_" + std::to_string(::getpid()) + ".txt";
+  std::string command = "'" + std::string(HAMMER_TRAIN) + "'";
+  for (const std::string& f : files) command += " '" + f + "'";
+  command += " -o '" + models + "' > /dev/null";
+  return std::system(command.c_str()) == 0 ? models : std::string("error");
+}
+
+TEST(Ros2Bridge, LearnedGesturesOfAModelFileArePublishedAsDetections) {
+  const std::string models = trainModels();
+  if (models.empty()) GTEST_SKIP() << HAMMER_SHARED_DATA_DIR << "/msrc12 is absent";
+  ASSERT_NE(models, "error");
+  // A subject the models never saw.
+  const std::string recording = std::string(HAMMER_SHARED_DATA_DIR) + "/msrc12/P1_1_10_p06.csv";
+  std::vector<live::Event> expected;
+  for (const live::Event& e : gestureFileRun(recording, models)) {
+    if (e.kind == live::EventKind::Detection) expected.push_back(e);
+  }
+  ASSERT_GE(expected.size(), 3u);
+
+  Session s(1, {"--models", models});
+  peer::Reader<hammer_msgs::msg::dds_::Confidences_, hammer_msgs::msg::dds_::Confidences_PubSubType>
+      confidences(s.participant, "rt/hammer/confidences", {true, false, 0});
+  s.replay(recording);
+  if (HasFatalFailure()) return;
+
+  std::vector<EventMsg> got;
+  for (const EventMsg& e : ofKind(s.events.snapshot(), "detection")) {
+    if (e.label_() != "macarena") got.push_back(e);
+  }
+  ASSERT_EQ(got.size(), expected.size()) << s.bridge.log();
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    SCOPED_TRACE("detection " + std::to_string(i));
+    EXPECT_EQ(got[i].body_id_(), "0");
+    EXPECT_EQ(got[i].label_(), expected[i].label);
+    // The stamps are whole nanoseconds on the wire.
+    EXPECT_NEAR(seconds(got[i]), expected[i].time, 1e-6);
+    EXPECT_NEAR(got[i].confidence_(), expected[i].confidence, 1e-6);
+  }
+  // The Macarena recogniser ran beside the gestures.
+  EXPECT_FALSE(ofKind(s.events.snapshot(), "decision").empty());
+
+  // After every frame, one Confidences message of the Macarena pairs and
+  // one of the learned pairs: the posterior over the null pair and the six
+  // gestures, which sums to 1 and at each detection has the detected
+  // gesture ahead of every other pair.
+  const learned::ModelSet set = learned::readModelSet(models);
+  const std::size_t frames = readFrames(recording).size();
+  ASSERT_TRUE(confidences.waitFor(kTimeout, [&](const auto& all) { return all.size() >= 2 * frames; }));
+  std::vector<hammer_msgs::msg::dds_::Confidences_> posteriors;
+  for (const auto& c : confidences.snapshot()) {
+    if (c.pair_names_().size() == set.gestures.size() + 1 && c.pair_names_()[0] == set.null.name)
+      posteriors.push_back(c);
+  }
+  ASSERT_EQ(posteriors.size(), frames);
+  for (std::size_t g = 0; g < set.gestures.size(); ++g)
+    EXPECT_EQ(posteriors[0].pair_names_()[g + 1], set.gestures[g].name);
+  std::size_t matched = 0;
+  for (const auto& p : posteriors) {
+    double sum = 0;
+    for (double v : p.values_()) sum += v;
+    EXPECT_NEAR(sum, 1.0, 1e-9);
+    const double stamp =
+        static_cast<double>(p.header_().stamp_().sec_()) + p.header_().stamp_().nanosec_() / 1e9;
+    for (const live::Event& e : expected) {
+      if (std::fabs(e.time - stamp) > 1e-6) continue;
+      ++matched;
+      const auto& names = p.pair_names_();
+      const std::size_t fired = std::size_t(std::find(names.begin(), names.end(), e.label) - names.begin());
+      ASSERT_LT(fired, names.size());
+      EXPECT_NEAR(p.values_()[fired], e.confidence, 1e-6);
+      EXPECT_EQ(std::size_t(std::max_element(p.values_().begin(), p.values_().end()) - p.values_().begin()),
+                fired);
+    }
+  }
+  EXPECT_EQ(matched, expected.size());
 }
 
 }  // namespace
