@@ -108,7 +108,9 @@ LiveRun runLive(const std::string& recording, const std::string& models, const s
   return r;
 }
 
-// What hammer-eval --models decides on @p recording (tools/eval/report.cpp).
+// What hammer-eval --models decides on @p recording (tools/eval/report.cpp):
+// in the probabilistic mode with a file that has a detector, its "learned +
+// detector" events.
 std::vector<Detection> evalRun(const std::string& recording, const learned::ModelSet& models,
                                eval::LearnedMode mode) {
   learned::TrainOptions options;
@@ -117,8 +119,11 @@ std::vector<Detection> evalRun(const std::string& recording, const learned::Mode
   learned::CsvLabels labels;
   const learned::Demonstration demo = learned::loadDemonstration(recording, options, labels);
   const eval::LearnedTrace trace = eval::runLearned(demo, models);
+  std::vector<eval::Event> events = eval::learnedEvents(trace, models, mode, eval::decisionOf(models, mode));
+  if (mode == eval::LearnedMode::Probabilistic && !models.detector.empty())
+    events = eval::detectorModelEvents(demo, trace, models, events);
   std::vector<Detection> out;
-  for (const eval::Event& e : eval::learnedEvents(trace, models, mode, eval::decisionOf(models, mode))) {
+  for (const eval::Event& e : events) {
     std::string name;
     for (const learned::GestureTemplate& g : models.gestures) {
       if (g.label == e.gesture) name = g.name;
@@ -140,20 +145,29 @@ class LiveGestures : public ::testing::Test {
       for (const std::string& r : recordingsOf(subject)) command += " '" + r + "'";
     }
     models_ = tempPath("models.txt");
-    command += " -o '" + models_ + "' > '" + tempPath("train.txt") + "' 2>&1";
-    ASSERT_EQ(std::system(command.c_str()), 0) << command << "\n" << slurp(tempPath("train.txt"));
+    plain_ = tempPath("models_no_detector.txt");
+    const std::string log = " > '" + tempPath("train.txt") + "' 2>&1";
+    ASSERT_EQ(std::system((command + " -o '" + models_ + "'" + log).c_str()), 0)
+        << command << "\n"
+        << slurp(tempPath("train.txt"));
+    ASSERT_EQ(std::system((command + " --no-detector -o '" + plain_ + "'" + log).c_str()), 0)
+        << command << "\n"
+        << slurp(tempPath("train.txt"));
   }
   void SetUp() override {
     if (!fs::is_directory(dataDir())) GTEST_SKIP() << dataDir() << " is absent";
     ASSERT_TRUE(fs::exists(models_));
   }
-  static std::string models_;
+  static std::string models_;  // with the action-point detector (hammer-train's default)
+  static std::string plain_;   // without (--no-detector)
 };
 
 std::string LiveGestures::models_;
+std::string LiveGestures::plain_;
 
 TEST_F(LiveGestures, HeldOutSubjectGivesHammerEvalsDetectionsInBothModes) {
   const learned::ModelSet models = learned::readModelSet(models_);
+  ASSERT_FALSE(models.detector.empty());
   const std::vector<std::string> heldOut = recordingsOf("p06");
   ASSERT_EQ(heldOut.size(), 6u);
   std::size_t total = 0;
@@ -177,6 +191,19 @@ TEST_F(LiveGestures, HeldOutSubjectGivesHammerEvalsDetectionsInBothModes) {
   }
   // The comparison is not between two empty lists.
   EXPECT_GT(total, 30u);
+}
+
+TEST_F(LiveGestures, WithoutADetectorTheProbabilisticTriggerDecidesAlone) {
+  const learned::ModelSet models = learned::readModelSet(plain_);
+  ASSERT_TRUE(models.detector.empty());
+  std::size_t total = 0;
+  for (const std::string& recording : recordingsOf("p06")) {
+    SCOPED_TRACE(recording);
+    const LiveRun run = runLive(recording, plain_, "--absence 100000 --no-macarena");
+    EXPECT_EQ(run.gestures, evalRun(recording, models, eval::LearnedMode::Probabilistic));
+    total += run.gestures.size();
+  }
+  EXPECT_GT(total, 15u);
 }
 
 TEST_F(LiveGestures, AModelFileThatCannotBeReadNamesItsLineAndFailsAtOnce) {

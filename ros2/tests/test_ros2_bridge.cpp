@@ -601,6 +601,11 @@ TEST(Ros2Bridge, LearnedGesturesOfAModelFileArePublishedAsDetections) {
     for (const live::Event& e : expected) {
       if (std::fabs(e.time - stamp) > 1e-6) continue;
       ++matched;
+      // The action-point detector's detections carry its own posterior; the
+      // pairs' posterior is the confidence of the EventTrigger's.
+      if (std::find(e.text.begin(), e.text.end(),
+                    std::make_pair(std::string("trigger"), std::string("detector"))) != e.text.end())
+        continue;
       const auto& names = p.pair_names_();
       const std::size_t fired = std::size_t(std::find(names.begin(), names.end(), e.label) - names.begin());
       ASSERT_LT(fired, names.size());

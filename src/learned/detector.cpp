@@ -290,7 +290,10 @@ int ActionPointTrigger::update(const std::vector<double>& posterior) {
       peak_[c] = -1;
     }
   }
-  if (fired >= 0) sinceEvent_ = 0;
+  if (fired >= 0) {
+    sinceEvent_ = 0;
+    lastPeak_ = firedPeak;
+  }
   return fired;
 }
 

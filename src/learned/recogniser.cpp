@@ -60,11 +60,51 @@ TriggerOptions triggerOptions(const DecisionParameters& decision, ConfidenceMode
 
 // ------------------------------------------------------ GestureRecogniser
 
+namespace {
+
+// The detector's inputs take every pair's action phase (0 for the null pair).
+std::vector<double> detectorPhases(const ModelSet& models) {
+  std::vector<double> phases(models.gestures.size() + 1, 0.0);
+  for (std::size_t g = 0; g < models.gestures.size(); ++g) phases[g + 1] = models.gestures[g].actionPhase;
+  return phases;
+}
+
+std::vector<bool> reportedPairs(const ModelSet& models) {
+  std::vector<bool> reported(models.gestures.size() + 1, false);
+  for (std::size_t g = 0; g < models.gestures.size(); ++g) reported[g + 1] = models.gestures[g].reported;
+  return reported;
+}
+
+// The detector's levels, or (without a detector, when they are never used)
+// one per class so that the unused trigger is well formed.
+std::vector<double> detectorLevels(const ModelSet& models, const std::vector<double>& levels) {
+  return models.detector.empty() ? std::vector<double>(models.gestures.size() + 1, 1.0) : levels;
+}
+
+}  // namespace
+
 GestureRecogniser::GestureRecogniser(const ModelSet& models, ConfidenceMode mode)
     : states_(models.velocityFrames),
       scorer_(models, mode),
       posterior_(models.gestures.size() + 1, models.decision.switchProbability, models.decision.temperature),
-      trigger_(triggerPhases(models), triggerOptions(models.decision, mode)) {}
+      trigger_(triggerPhases(models), triggerOptions(models.decision, mode)),
+      useDetector_(mode == ConfidenceMode::Probabilistic && !models.detector.empty()),
+      detectorInput_(models.features.size(), detectorPhases(models)),
+      detectorTrigger_(reportedPairs(models), detectorLevels(models, models.detector.on),
+                       detectorLevels(models, models.detector.off), models.detector.refractoryFrames) {}
+
+void GestureRecogniser::detected(std::size_t pair, double time, double score, bool byDetector) {
+  GestureDetection d;
+  d.byDetector = byDetector;
+  d.gesture = pair - 1;
+  d.time = time;
+  d.score = score;
+  d.progress = progress_[pair];
+  // How early it was seen coming: since when it has led the pairs' scores
+  // (the EventTrigger fires the leader only; the detector may fire another).
+  d.leadingSince = pair == leader_ ? leadingSince_ : time;
+  detections_.push_back(d);
+}
 
 bool GestureRecogniser::step(const skeleton::Skeleton& frame) {
   // Throws before anything changes if a joint is missing: the frame is not used.
@@ -73,6 +113,7 @@ bool GestureRecogniser::step(const skeleton::Skeleton& frame) {
   scores_ = mode() == ConfidenceMode::Probabilistic ? posterior_.update(frameScores) : frameScores;
   scorer_.progress(progress_);
   ++frames_;
+  detections_.clear();
 
   std::size_t lead = 0;
   for (std::size_t m = 1; m < scores_.size(); ++m) {
@@ -81,16 +122,20 @@ bool GestureRecogniser::step(const skeleton::Skeleton& frame) {
   if (frames_ == 1 || lead != leader_) leadingSince_ = frame.time;
   leader_ = lead;
 
+  // Both triggers see every gesture, as in hammer-eval; each gesture's
+  // detections then come from one of them.
   const int fired = trigger_.update(scores_, progress_);
-  if (fired <= 0) return false;
-  const std::size_t pair = static_cast<std::size_t>(fired);
-  detection_.gesture = pair - 1;
-  detection_.time = frame.time;
-  detection_.score = scores_[pair];
-  detection_.progress = progress_[pair];
-  // The trigger fires the leading pair only.
-  detection_.leadingSince = leadingSince_;
-  return true;
+  if (useDetector_) {
+    const Detector& detector = models().detector;
+    featureVector(*state, models().features, features_);
+    detector.posterior(detectorInput_.next(features_, frameScores, progress_), detected_);
+    const int point = detectorTrigger_.update(detected_);
+    if (point > 0 && !detector.firesByPosterior(static_cast<std::size_t>(point)))
+      detected(static_cast<std::size_t>(point), frame.time, detectorTrigger_.peak(), true);
+  }
+  if (fired > 0 && (!useDetector_ || models().detector.firesByPosterior(static_cast<std::size_t>(fired))))
+    detected(static_cast<std::size_t>(fired), frame.time, scores_[static_cast<std::size_t>(fired)], false);
+  return !detections_.empty();
 }
 
 }  // namespace learned

@@ -14,23 +14,26 @@ GestureBank::GestureBank(std::int64_t body, const learned::ModelSet& models, lea
   event_.kind = EventKind::Detection;
   event_.body = body;
   event_.text.emplace_back("mode", toString(mode));
+  event_.text.emplace_back("trigger", "");
   event_.numbers.emplace_back("gesture", 0.0);
   event_.numbers.emplace_back("progress", 0.0);
 }
 
 void GestureBank::frame(const Frame& frame, EventSink& sink) {
   if (!recogniser_.step(frame.skeleton)) return;
-  const learned::GestureDetection& d = recogniser_.detection();
-  const learned::GestureTemplate& gesture = recogniser_.models().gestures[d.gesture];
-  event_.time = d.time;
-  event_.startTime = d.leadingSince;
-  event_.label = gesture.name;
-  event_.confidence = d.score;
-  ++event_.index;
-  event_.arrival = frame.arrival;
-  event_.numbers[0].second = gesture.label;
-  event_.numbers[1].second = d.progress;
-  sink.event(event_);
+  for (const learned::GestureDetection& d : recogniser_.detections()) {
+    const learned::GestureTemplate& gesture = recogniser_.models().gestures[d.gesture];
+    event_.time = d.time;
+    event_.startTime = d.leadingSince;
+    event_.label = gesture.name;
+    event_.confidence = d.score;
+    ++event_.index;
+    event_.arrival = frame.arrival;
+    event_.numbers[0].second = gesture.label;
+    event_.numbers[1].second = d.progress;
+    event_.text[1].second = d.byDetector ? "detector" : "posterior";
+    sink.event(event_);
+  }
 }
 
 BankFactory gestureBanks(const std::shared_ptr<const learned::ModelSet>& models,

@@ -154,8 +154,7 @@ std::vector<Event> detectorEvents(const LearnedTrace& trace,
   for (std::size_t f = 0; f < posteriors.size(); ++f) {
     const int fired = trigger.update(posteriors[f]);
     if (fired > 0) {
-      events.push_back({f, trace.times[f], models.gestures[std::size_t(fired) - 1].label,
-                        posteriors[f][std::size_t(fired)]});
+      events.push_back({f, trace.times[f], models.gestures[std::size_t(fired) - 1].label, trigger.peak()});
     }
   }
   return events;
@@ -178,6 +177,15 @@ std::vector<Event> combinedEvents(const std::vector<Event>& detector, const std:
   }
   std::stable_sort(out.begin(), out.end(), [](const Event& a, const Event& b) { return a.frame < b.frame; });
   return out;
+}
+
+std::vector<Event> detectorModelEvents(const learned::Demonstration& demo, const LearnedTrace& trace,
+                                       const learned::ModelSet& models,
+                                       const std::vector<Event>& probabilistic) {
+  const learned::Detector& d = models.detector;
+  return combinedEvents(
+      detectorEvents(trace, detectorPosteriors(detectorInputs(demo, trace, models), d), models, d),
+      probabilistic, models);
 }
 
 std::vector<TruthItem> truthOf(const learned::Demonstration& demo, const std::vector<int>& scoredLabels) {

@@ -112,6 +112,16 @@ std::vector<Event> detectorEvents(const LearnedTrace& trace,
 std::vector<Event> combinedEvents(const std::vector<Event>& detector, const std::vector<Event>& probabilistic,
                                   const learned::ModelSet& models);
 
+/**
+ * The events of "learned + detector" on one recording, with the file's
+ * detector (@p models.detector, not empty) and @p probabilistic, the
+ * probabilistic mode's events: what a learned::GestureRecogniser in the
+ * probabilistic mode reports for the same frames and file.
+ */
+std::vector<Event> detectorModelEvents(const learned::Demonstration& demo, const LearnedTrace& trace,
+                                       const learned::ModelSet& models,
+                                       const std::vector<Event>& probabilistic);
+
 /** The ground truth of a demonstration as hammer-eval scores it (strike labels for PRECOG). */
 std::vector<TruthItem> truthOf(const learned::Demonstration& demo, const std::vector<int>& scoredLabels);
 

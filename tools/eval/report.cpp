@@ -70,10 +70,7 @@ void evaluateLearned(FileOutcome& out, const learned::ModelSet& models, const st
   }
   out.learned = true;
   if (!models.detector.empty()) {
-    const learned::Detector& d = models.detector;
-    const std::vector<Event> events = combinedEvents(
-        detectorEvents(trace, detectorPosteriors(detectorInputs(demo, trace, models), d), models, d),
-        probabilisticEvents, models);
+    const std::vector<Event> events = detectorModelEvents(demo, trace, models, probabilisticEvents);
     out.learnedDetector.tight = out.learnedDetector.loose = Evaluation(scored);
     out.learnedDetector.tight.add(truth, events, kTightTolerance, seconds);
     out.learnedDetector.loose.add(truth, events, kLooseTolerance, seconds);

@@ -145,6 +145,8 @@ class ActionPointTrigger {
                      std::size_t refractoryFrames);
   /** One frame. @return the class that fires at this frame, or -1 */
   int update(const std::vector<double>& posterior);
+  /** The smoothed posterior peak at which the last event fired (0 before any). */
+  double peak() const { return lastPeak_; }
 
  private:
   std::vector<bool> reported_;
@@ -154,6 +156,7 @@ class ActionPointTrigger {
   std::vector<double> peak_;  // the highest posterior since it reached the level; -1 below it
   std::deque<std::vector<double>> recent_;
   std::size_t sinceEvent_;  // frames since the last event of any gesture
+  double lastPeak_ = 0;
 };
 
 }  // namespace learned

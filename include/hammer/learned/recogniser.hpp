@@ -9,6 +9,13 @@
  *                         probabilistic: PairPosterior ──┐
  *                         additive:      the evidence ───┴──> EventTrigger ──> detection
  *
+ * A model file with a detector (ModelSet::detector) adds, in the
+ * probabilistic mode, the action-point detector over the features, the
+ * log-likelihoods and the progress (DetectorInput -> Detector ->
+ * ActionPointTrigger): each gesture takes its detections from the detector,
+ * or from the EventTrigger if the file says so (Detector::firesByPosterior),
+ * as hammer-eval --models counts them.
+ *
  * PairScorer is the part hammer-eval shares: it caches the per-frame
  * scores of a recording and searches decision parameters over them, while
  * GestureRecogniser decides as the frames come, with the file's decision
@@ -27,6 +34,7 @@
 #include <vector>
 
 #include <hammer/core.hpp>
+#include <hammer/learned/detector.hpp>
 #include <hammer/learned/model_file.hpp>
 #include <hammer/learned/pairs.hpp>
 #include <hammer/learned/posterior.hpp>
@@ -91,8 +99,14 @@ TriggerOptions triggerOptions(const DecisionParameters& decision, ConfidenceMode
 struct GestureDetection {
   std::size_t gesture = 0;  ///< index into ModelSet::gestures
   double time = 0;          ///< timestamp (s) of the frame at which it fired
-  /** The gesture's score then: its posterior (probabilistic) or evidence (additive). */
+  /**
+   * The gesture's score then: its posterior (probabilistic) or evidence
+   * (additive); for the detector's detections, the peak of its smoothed
+   * action-point posterior.
+   */
   double score = 0;
+  /** True if the action-point detector fired it, false if the EventTrigger did. */
+  bool byDetector = false;
   double progress = 0;  ///< the gesture pair's progress then (at least its action phase)
   /**
    * Timestamp (s) of the first frame of the run of frames, ending with the
@@ -127,8 +141,16 @@ class GestureRecogniser {
    */
   bool step(const skeleton::Skeleton& frame);
 
-  /** The last detection (valid after step() returned true). */
-  const GestureDetection& detection() const { return detection_; }
+  /** The first detection of the last frame (valid after step() returned true). */
+  const GestureDetection& detection() const { return detections_.front(); }
+  /**
+   * Every detection of the last frame (empty if none), in the order
+   * hammer-eval lists them: the detector's, then the EventTrigger's. Two
+   * in one frame happen only with a detector, for two different gestures.
+   */
+  const std::vector<GestureDetection>& detections() const { return detections_; }
+  /** True if the recogniser runs the model file's action-point detector. */
+  bool usesDetector() const { return useDetector_; }
   /** Every pair's score after the last frame: posterior (sums to 1) or additive evidence. */
   const std::vector<double>& scores() const { return scores_; }
   /** Every pair's progress after the last frame. */
@@ -151,7 +173,14 @@ class GestureRecogniser {
   std::size_t leader_ = 0;
   double leadingSince_ = 0;
   std::size_t frames_ = 0;
-  GestureDetection detection_;
+  std::vector<GestureDetection> detections_;
+  // The action-point detector, when the file has one (probabilistic mode).
+  bool useDetector_ = false;
+  DetectorInput detectorInput_;
+  ActionPointTrigger detectorTrigger_;
+  std::vector<double> features_, detected_;
+
+  void detected(std::size_t pair, double time, double score, bool byDetector);
 };
 
 }  // namespace learned
