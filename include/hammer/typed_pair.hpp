@@ -24,6 +24,8 @@ namespace HAMMER {
 namespace detail {
 class StepRunner;
 class Registry;
+template <template <class> class Handle>
+class TypedBuffer;
 
 /**
  * Whether a TypedPair's buffers hold values of T themselves (copied from
@@ -76,7 +78,8 @@ class Aspect {
  private:
   friend class TypedPair;
   friend class StateView;
-  friend class StateBuffer;
+  template <template <class> class>
+  friend class detail::TypedBuffer;
   Aspect(std::size_t index, std::size_t offset) : index_(index), offset_(offset) {}
   std::size_t index_ = 0;
   std::size_t offset_ = 0;
@@ -91,7 +94,8 @@ class Command {
 
  private:
   friend class TypedPair;
-  friend class CommandBuffer;
+  template <template <class> class>
+  friend class detail::TypedBuffer;
   Command(std::size_t index, std::size_t offset) : index_(index), offset_(offset) {}
   std::size_t index_ = 0;
   std::size_t offset_ = 0;
@@ -122,33 +126,27 @@ class StateView {
   std::size_t size_;
 };
 
-/** A buffer the Core owns, written in place through typed handles (the pair's prediction). */
-class StateBuffer {
+namespace detail {
+/** A buffer the Core owns, written in place through handles Handle<T> (see StateBuffer, CommandBuffer). */
+template <template <class> class Handle>
+class TypedBuffer {
  public:
   template <class T>
-  T& operator[](const Aspect<T>& aspect) const {
-    return detail::TypedAccess<T>::write(bytes_ + aspect.offset_);
+  T& operator[](const Handle<T>& handle) const {
+    return TypedAccess<T>::write(bytes_ + handle.offset_);
   }
 
  private:
-  friend class detail::StepRunner;
-  explicit StateBuffer(unsigned char* bytes) : bytes_(bytes) {}
+  friend class StepRunner;
+  explicit TypedBuffer(unsigned char* bytes) : bytes_(bytes) {}
   unsigned char* bytes_;
 };
+}  // namespace detail
 
-/** The commands of one step, written by inverse() and read by forward(). */
-class CommandBuffer {
- public:
-  template <class T>
-  T& operator[](const Command<T>& command) const {
-    return detail::TypedAccess<T>::write(bytes_ + command.offset_);
-  }
-
- private:
-  friend class detail::StepRunner;
-  explicit CommandBuffer(unsigned char* bytes) : bytes_(bytes) {}
-  unsigned char* bytes_;
-};
+/** The pair's prediction, a buffer the Core owns, written in place: prediction[x] = ... */
+typedef detail::TypedBuffer<Aspect> StateBuffer;
+/** The commands of one step, written by inverse() and read by forward(): commands[vx] = ... */
+typedef detail::TypedBuffer<Command> CommandBuffer;
 
 /** The confidences of a pair's dependencies, in the order of TypedPair::dependencies(). */
 class DependencyView {
