@@ -254,7 +254,7 @@ void StepRunner::fillTable(const Dictionary& source, TypedTable& table) const {
         at = nullptr;
       }
     }
-    table.bad[i] = at == nullptr;
+    table.bad[i] = at == nullptr ? 1 : 0;
     if (at == nullptr) {
       table.anyBad = true;
     } else if (slot.size == sizeof(double)) {
