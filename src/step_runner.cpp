@@ -240,7 +240,7 @@ std::size_t slotBytes(const std::vector<TypedSlot>& slots, std::size_t chunk) {
 // Copies each entry's value of @p source into @p table (or its address, for
 // a value too large to copy), after checking its type.
 void StepRunner::fillTable(const Dictionary& source, TypedTable& table) const {
-  unsigned char* out = table.bytes.front().bytes;
+  unsigned char* out = bytesOf(table.bytes);
   table.anyBad = false;
   for (std::size_t i = 0; i < sharedSlots_.size(); ++i) {
     const TypedSlot& slot = sharedSlots_[i];
@@ -365,7 +365,7 @@ void StepRunner::sizeTables() {
     table->bad.assign(sharedSlots_.size(), 1);
     table->anyBad = true;
     for (const TypedSlot& slot : sharedSlots_)
-      if (slot.size != 0) slot.construct(table->bytes.front().bytes + slot.offset);
+      if (slot.size != 0) slot.construct(bytesOf(table->bytes) + slot.offset);
   }
 }
 

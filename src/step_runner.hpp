@@ -119,6 +119,13 @@ class StepRunner {
   struct alignas(std::max_align_t) Chunk {
     unsigned char bytes[alignof(std::max_align_t)];
   };
+  /** The bytes of a whole block of chunks (not of its first chunk's array, which indexing would overrun). */
+  static unsigned char* bytesOf(std::vector<Chunk>& block) {
+    return reinterpret_cast<unsigned char*>(block.data());
+  }
+  static const unsigned char* bytesOf(const std::vector<Chunk>& block) {
+    return reinterpret_cast<const unsigned char*>(block.data());
+  }
   /** What a TypedPair carries from one step to the next. */
   struct TypedRun {
     // What every step touches comes first. The pair reads the step's values
@@ -136,8 +143,8 @@ class StepRunner {
     Signals heldCommands;               // likewise
 
     /** Per subscription, the offset of its value in the shared tables, then in predicted(). */
-    std::uint32_t* offsets() { return reinterpret_cast<std::uint32_t*>(block.front().bytes); }
-    unsigned char* predicted() { return block.front().bytes + offsetBytes; }
+    std::uint32_t* offsets() { return reinterpret_cast<std::uint32_t*>(bytesOf(block)); }
+    unsigned char* predicted() { return bytesOf(block) + offsetBytes; }
     unsigned char* commands() { return predicted() + aspectBytes; }
   };
   /**
@@ -148,7 +155,7 @@ class StepRunner {
     std::vector<Chunk> bytes;
     std::vector<char> bad;  // per entry: missing or of another type this step
     bool anyBad = false;
-    const unsigned char* data() const { return bytes.front().bytes; }
+    const unsigned char* data() const { return bytesOf(bytes); }
   };
 
   /** What a pair carries from one step to the next. */
