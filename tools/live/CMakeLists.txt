@@ -1,7 +1,8 @@
 # hammer-live (installed), the Macarena model bank it runs per body, and
 # their tests, soak and benchmarks.
 add_library(hammer_live_macarena STATIC macarena_bank.cpp soak.cpp)
-target_include_directories(hammer_live_macarena PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(hammer_live_macarena PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  PRIVATE ${PROJECT_SOURCE_DIR}/tools/common)
 target_link_libraries(hammer_live_macarena PUBLIC hammer_live hammer_macarena_nao PRIVATE hammer_build_flags)
 
 add_executable(hammer-live main.cpp)

@@ -1,11 +1,10 @@
 #include "soak.hpp"
 
-#include <unistd.h>
+#include "resident_memory.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <ostream>
 #include <streambuf>
 #include <thread>
@@ -40,14 +39,6 @@ class Counter : public EventSink {
 };
 
 }  // namespace
-
-std::size_t residentKiB() {
-  std::ifstream statm("/proc/self/statm");
-  std::size_t size = 0;
-  std::size_t resident = 0;
-  statm >> size >> resident;
-  return resident * static_cast<std::size_t>(sysconf(_SC_PAGESIZE)) / 1024;
-}
 
 SoakResult runSoak(const SoakOptions& o) {
   if (!(o.minutes > 0) || o.bodies == 0 || !(o.stay > 0) || o.gap < 0 || o.warmupMinutes < 0 ||
@@ -112,7 +103,7 @@ SoakResult runSoak(const SoakOptions& o) {
   });
 
   SoakResult r;
-  r.rssStartKiB = residentKiB();
+  r.rssStartKiB = tools::residentKiB();
   const std::uint64_t sampleEvery = 30 * 60;  // one simulated minute
   const auto t0 = std::chrono::steady_clock::now();
   std::uint64_t lastStep = 0;
@@ -122,7 +113,7 @@ SoakResult runSoak(const SoakOptions& o) {
     ++r.frames;
     const std::uint64_t step = static_cast<std::uint64_t>(frame.skeleton.time / period + 0.5);
     if (step != lastStep && step % sampleEvery == 0) {
-      const std::size_t rss = residentKiB();
+      const std::size_t rss = tools::residentKiB();
       if (r.rssWarmupKiB == 0 && step >= warmupSteps) r.rssWarmupKiB = rss;
       if (step > warmupSteps) r.rssMaxAfterWarmupKiB = std::max(r.rssMaxAfterWarmupKiB, rss);
     }
@@ -131,7 +122,7 @@ SoakResult runSoak(const SoakOptions& o) {
   producer.join();
   router.finish();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.rssEndKiB = residentKiB();
+  r.rssEndKiB = tools::residentKiB();
   if (r.rssWarmupKiB == 0) r.rssWarmupKiB = r.rssEndKiB;
   r.rssMaxAfterWarmupKiB = std::max(r.rssMaxAfterWarmupKiB, r.rssEndKiB);
   const RouterStats stats = router.stats();

@@ -64,8 +64,5 @@ struct SoakResult {
  */
 SoakResult runSoak(const SoakOptions& options);
 
-/** Resident memory of this process, KiB (from /proc/self/statm). */
-std::size_t residentKiB();
-
 }  // namespace live
 }  // namespace HAMMER

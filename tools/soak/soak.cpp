@@ -22,8 +22,6 @@
 //   errors reported=... expected=...
 //   result: PASS (memory flat after warm-up)
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -31,24 +29,17 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <hammer/hammer.hpp>
 
+#include "resident_memory.hpp"
+
 using namespace HAMMER;
 
 namespace {
-
-std::size_t residentKiB() {
-  std::ifstream statm("/proc/self/statm");
-  std::size_t size = 0;
-  std::size_t resident = 0;
-  statm >> size >> resident;
-  return resident * static_cast<std::size_t>(sysconf(_SC_PAGESIZE)) / 1024;
-}
 
 /** Steers its two aspects halfway towards a goal; allocation-free in the steady state. */
 class SoakInverse : public InverseModel {
@@ -200,7 +191,7 @@ int main(int argc, char** argv) {
     return slot;
   };
 
-  const std::size_t rssStart = residentKiB();
+  const std::size_t rssStart = tools::residentKiB();
   std::size_t rssWarmup = 0;
   std::size_t rssMaxAfterWarmup = 0;
   std::uint64_t rethrown = 0;
@@ -217,16 +208,16 @@ int main(int argc, char** argv) {
       }
     }
     if (step + 1 == o.warmup) {
-      rssWarmup = residentKiB();
+      rssWarmup = tools::residentKiB();
       tWarm = std::chrono::steady_clock::now();
     } else if (step + 1 > o.warmup && ((step + 1) % o.sample == 0 || last)) {
-      const std::size_t rss = residentKiB();
+      const std::size_t rss = tools::residentKiB();
       rssMaxAfterWarmup = std::max(rssMaxAfterWarmup, rss);
       std::printf("sample step=%llu rss_kib=%zu\n", static_cast<unsigned long long>(step + 1), rss);
     }
   }
   const auto t1 = std::chrono::steady_clock::now();
-  const std::size_t rssEnd = residentKiB();
+  const std::size_t rssEnd = tools::residentKiB();
 
   // Faulty pairs fail at every step divisible by kFailEvery.
   const std::uint64_t expectedErrors = o.faulty * ((o.steps - 1) / kFailEvery + 1);
