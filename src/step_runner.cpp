@@ -228,12 +228,12 @@ inline void StepRunner::predict(const PairSpec& pair, PairRun& run, const StepIn
 }
 
 namespace {
+/** @p bytes rounded up to a multiple of @p unit. */
+std::size_t roundUp(std::size_t bytes, std::size_t unit) { return (bytes + unit - 1) / unit * unit; }
+
 /** Bytes a list of slots takes in a buffer, rounded up to whole chunks of @p chunk. */
 std::size_t slotBytes(const std::vector<TypedSlot>& slots, std::size_t chunk) {
-  if (slots.empty()) return 0;
-  const TypedSlot& last = slots.back();
-  const std::size_t end = last.offset + (last.size != 0 ? last.size : sizeof(void*));
-  return (end + chunk - 1) / chunk * chunk;
+  return slots.empty() ? 0 : roundUp(slots.back().offset + slots.back().bytes(), chunk);
 }
 }  // namespace
 
@@ -322,16 +322,16 @@ std::unique_ptr<StepRunner::TypedRun> StepRunner::makeTypedRun(const TypedPair& 
       ++entry;
     if (entry == sharedSlots_.size()) {
       TypedSlot shared = slot;
-      const std::size_t bytes = slot.size != 0 ? slot.size : sizeof(void*);
+      const std::size_t bytes = slot.bytes();
       // A multiple of the size is aligned for the type (a size is a multiple of the alignment).
       const std::size_t align = bytes >= chunk ? chunk : bytes;
-      shared.offset = (sharedBytes_ + align - 1) / align * align;
+      shared.offset = roundUp(sharedBytes_, align);
       sharedBytes_ = shared.offset + bytes;
       sharedSlots_.push_back(shared);
     }
     run->shared.push_back(static_cast<std::uint32_t>(entry));
   }
-  run->offsetBytes = (2 * run->size * sizeof(std::uint32_t) + chunk - 1) / chunk * chunk;
+  run->offsetBytes = roundUp(2 * run->size * sizeof(std::uint32_t), chunk);
   run->aspectBytes = slotBytes(pair.aspects_, chunk);
   const std::size_t total = run->offsetBytes + run->aspectBytes + slotBytes(pair.commands_, chunk);
   run->block.resize(total / chunk + 1);

@@ -28,7 +28,7 @@ void TypedPair::declare(std::vector<detail::TypedSlot>& slots, StringVector& nam
   std::size_t end = 0;
   if (!slots.empty()) {
     const detail::TypedSlot& last = slots.back();
-    end = last.offset + (last.size != 0 ? last.size : sizeof(void*));
+    end = last.offset + last.bytes();
   }
   slot.offset = (end + align - 1) / align * align;
   slots.push_back(slot);

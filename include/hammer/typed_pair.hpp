@@ -45,6 +45,9 @@ struct TypedSlot {
   void (*construct)(void* at);  // a T() in a buffer, if inline
   std::size_t offset;           // of the value, or of its address, in the pair's buffers
   std::size_t size;             // bytes of the value if inline, else 0
+
+  /** Bytes the slot takes in a buffer: the value's, or an address's. */
+  std::size_t bytes() const { return size != 0 ? size : sizeof(void*); }
 };
 
 template <class T>
