@@ -14,6 +14,13 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$root/scripts/deps.sh"
 stages="${HAMMER_STAGES:-lint sanitize fuzz bench eval unit shared}"
 has_stage() { [[ " $stages " == *" $1 "* ]]; }
+# Each stage's wall time, printed when the next one starts (and a total at
+# the end), so a run's log says where its minutes went.
+stage_name="" stage_start=0
+timed() {  # name of the stage that starts now, or "" at the end
+  if [ -n "$stage_name" ]; then echo "== $stage_name took $((SECONDS - stage_start)) s"; fi
+  stage_name="$1" stage_start=$SECONDS
+}
 
 packages=("${HAMMER_BUILD_PACKAGES[@]}" "${HAMMER_ROS2_PACKAGES[@]}")
 # shellcheck disable=SC2207
@@ -23,6 +30,7 @@ if has_stage lint; then packages+=("${HAMMER_LINT_PACKAGES[@]}"); fi
 hammer_ensure_packages "${packages[@]}"
 
 if has_stage lint; then
+  timed lint
   echo "== lint (clang-format, clang-tidy; any finding fails)"
   bash "$root/scripts/lint.sh"
 fi
@@ -37,6 +45,7 @@ if command -v ccache >/dev/null 2>&1; then
   export CCACHE_DIR="${CCACHE_DIR:-$root/build-ccache}" CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
+timed build
 echo "== build (Release, warnings are errors)"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHAMMER_WARNINGS_AS_ERRORS=ON "${launcher[@]}" \
   -DHAMMER_BUILD_TESTS=ON -DHAMMER_BUILD_EXAMPLES=ON -DHAMMER_BUILD_BENCHMARKS=ON -DHAMMER_BUILD_TOOLS=ON \
@@ -46,20 +55,24 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHAMMER_WARNIN
 cmake --build "$build" -j"$jobs"
 
 if has_stage sanitize; then
+  timed sanitize
   echo "== sanitizers"
   bash "$root/scripts/sanitize.sh"
 fi
 if has_stage fuzz; then
+  timed fuzz
   echo "== fuzzing"
   bash "$root/scripts/fuzz.sh"
 fi
 if has_stage bench; then
+  timed bench
   echo "== benchmarks (short pass; timings are printed, never judged)"
   bash "$root/scripts/bench.sh" --short
 fi
 if has_stage eval; then
   data="${HAMMER_DATA_DIR:-$root/../shared/data}"
   if [ -d "$data" ]; then
+    timed eval
     echo "== evaluation on the development recordings"
     # The development figures: leave-one-subject-out over both MSRC-12 folders
     # (the 12-gesture task and the 6 arm gestures with distractors; docs/evaluation.md).
@@ -79,6 +92,7 @@ if has_stage eval; then
   fi
 fi
 if has_stage unit; then
+  timed unit
   echo "== unit, integration and package tests"
   ctest --test-dir "$build" --output-on-failure -j"$jobs"
 fi
@@ -86,6 +100,7 @@ if has_stage shared; then
   # The libraries as shared objects, the examples and the tests against
   # them, the installed package included (tools, Python and ROS 2 are the
   # main build's).
+  timed shared
   echo "== shared libraries (BUILD_SHARED_LIBS=ON)"
   # Presets are read from the source folder.
   (
@@ -95,3 +110,5 @@ if has_stage shared; then
     ctest --preset shared -j"$jobs"
   )
 fi
+timed ""
+echo "== all stages took $SECONDS s"
