@@ -39,7 +39,6 @@
 #include <cstdlib>
 #include <fstream>
 #include <ostream>
-#include <streambuf>
 #include <string>
 #include <thread>
 #include <vector>
@@ -56,6 +55,7 @@
 #include <hammer/macarena/nao/nao_models.hpp>
 #include <hammer/macarena/runner.hpp>
 #include "macarena_bank.hpp"
+#include "null_stream.hpp"
 #include "soak.hpp"
 
 namespace HAMMER {
@@ -85,14 +85,8 @@ skeleton::Skeleton personFrame(std::size_t k, std::uint64_t tick) {
   return f;
 }
 
-class NullBuffer : public std::streambuf {
- protected:
-  int_type overflow(int_type c) override { return traits_type::not_eof(c); }
-  std::streamsize xsputn(const char*, std::streamsize n) override { return n; }
-};
-
 void BM_DecisionLatency(benchmark::State& state) {
-  NullBuffer nullBuffer;
+  tools::NullBuffer nullBuffer;
   std::ostream nullStream(&nullBuffer);
   live::JsonLinesSink json(nullStream);
   live::LatencyRecorder latency;

@@ -59,7 +59,6 @@
 #include <cstdlib>
 #include <memory>
 #include <ostream>
-#include <streambuf>
 #include <string>
 #include <vector>
 
@@ -71,6 +70,7 @@
 #include <hammer/skeleton/readers.hpp>
 
 #include "alloc_counter.hpp"
+#include "null_stream.hpp"
 #include "program.hpp"
 
 namespace HAMMER {
@@ -159,12 +159,6 @@ const std::vector<std::vector<skeleton::Skeleton>>& people(std::size_t count) {
   return frames;
 }
 
-class NullBuffer : public std::streambuf {
- protected:
-  int_type overflow(int_type c) override { return traits_type::not_eof(c); }
-  std::streamsize xsputn(const char*, std::streamsize n) override { return n; }
-};
-
 class Counter : public live::EventSink {
  public:
   void event(const live::Event&) override { ++events; }
@@ -198,7 +192,7 @@ void BM_Pipeline(benchmark::State& state, Banks banks) {
     return;
   }
   // hammer-live's sinks: JSON lines, text, latency, the counter.
-  NullBuffer nullBuffer;
+  tools::NullBuffer nullBuffer;
   std::ostream nullStream(&nullBuffer);
   live::JsonLinesSink json(nullStream);
   live::TextSink text(nullStream, true);

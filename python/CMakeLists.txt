@@ -41,7 +41,7 @@ target_include_directories(hammer_python_bindings PUBLIC ${CMAKE_CURRENT_SOURCE_
   PRIVATE ${PROJECT_SOURCE_DIR}/tools/common)
 target_link_libraries(hammer_python_bindings
   PUBLIC pybind11::headers Python3::Module hammer_macarena hammer_train hammer_learned hammer_live hammer_skeleton hammer
-  PRIVATE hammer_build_flags)
+  PRIVATE hammer_format hammer_build_flags)
 target_compile_definitions(hammer_python_bindings PRIVATE HAMMER_VERSION_STRING="${PROJECT_VERSION}")
 # pybind11 gives its classes hidden visibility; so must the code that holds them.
 set_target_properties(hammer_python_bindings PROPERTIES CXX_VISIBILITY_PRESET hidden)
@@ -95,20 +95,31 @@ if(HAMMER_BUILD_TESTS)
   add_test(NAME python_tests
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
       --ignore=${CMAKE_CURRENT_SOURCE_DIR}/tests/test_train.py ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${hammer_python_test_environment}"
-    LABELS python TIMEOUT 300)
+  # The decimal-comma locale of tests/CMakeLists.txt, where it is made.
+  get_property(hammer_locales GLOBAL PROPERTY HAMMER_TEST_LOCPATH)
+  if(hammer_locales)
+    set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${hammer_python_test_environment};LOCPATH=${hammer_locales}"
+      FIXTURES_REQUIRED hammer_decimal_comma LABELS python TIMEOUT 300)
+  else()
+    set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${hammer_python_test_environment}"
+      LABELS python TIMEOUT 300)
+  endif()
   # Learning from Python against hammer-train on real MSRC-12 recordings
   # (skipped without them): the model files, byte for byte.
   add_test(NAME python_train
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_train.py)
   set_tests_properties(python_train PROPERTIES ENVIRONMENT "${hammer_python_test_environment}"
     LABELS "python;data" TIMEOUT 600)
-  # The Python twin of tutorial 1 prints what its file (and the C++ one) expects.
-  add_test(NAME example_t01_pairs_python
-    COMMAND sh ${PROJECT_SOURCE_DIR}/tests/examples/check_output.sh ${CMAKE_CURRENT_SOURCE_DIR}/examples/t01_pairs.py
-      ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/t01_pairs.py)
-  set_tests_properties(example_t01_pairs_python PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1" LABELS "python;examples")
+  # The Python twins of tutorials 1, 3, 4 (UDP datagrams from Python's socket
+  # module to a live.UdpSource on 127.0.0.1) and 5 (the shipped model file)
+  # print what their files (and the C++ ones) expect.
+  foreach(tutorial IN ITEMS t01_pairs t03_hierarchy t04_live_udp t05_learned_gestures)
+    add_test(NAME example_${tutorial}_python
+      COMMAND sh ${PROJECT_SOURCE_DIR}/tests/examples/check_output.sh ${CMAKE_CURRENT_SOURCE_DIR}/examples/${tutorial}.py
+        ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/${tutorial}.py)
+    set_tests_properties(example_${tutorial}_python PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1" LABELS "python;examples")
+  endforeach()
   # The teach example learns a gesture, detector included, from the MSRC-12
   # development recordings and prints what it expects (skipped without them).
   add_test(NAME example_teach_python

@@ -121,7 +121,7 @@ add_library(hammer::ros2 ALIAS hammer_ros2)
 target_include_directories(hammer_ros2 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hammer_ros2
   PUBLIC hammer_tools hammer_live hammer_macarena hammer_skeleton hammer CycloneDDS::ddsc
-  PRIVATE hammer_ros2_types yaml-cpp hammer_build_flags)
+  PRIVATE hammer_ros2_types yaml-cpp hammer_format hammer_build_flags)
 
 
 

@@ -17,9 +17,10 @@ hammer_ensure_packages() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
 }
 
-# What building the library, the examples and the tests needs.
+# What building the library, the examples and the tests needs (locales: the
+# definitions from which the tests compile a decimal-comma locale).
 HAMMER_BUILD_PACKAGES=(g++ cmake ninja-build ccache pkgconf libboost-dev libboost-thread-dev libcli11-dev libgtest-dev libgmock-dev
-  nlohmann-json3-dev librsvg2-bin zlib1g-dev
+  nlohmann-json3-dev librsvg2-bin zlib1g-dev locales
   libbenchmark-dev pybind11-dev python3-dev python3-numpy python3-pytest libxgboost-dev
   python3-setuptools python3-wheel python3-venv python3-pip)
 # What the live view's tests need (tests/watch): node and npm, for the

@@ -32,6 +32,26 @@ hammer_add_test(test_state SOURCES test_state.cpp LIBS hammer LABELS core)
 hammer_add_test(test_aspect_key SOURCES test_aspect_key.cpp LIBS hammer LABELS core)
 hammer_add_test(test_errors SOURCES test_errors.cpp LIBS hammer LABELS core)
 hammer_add_test(test_format SOURCES test_format.cpp LIBS hammer_format LABELS core)
+# A decimal-comma locale (de_DE.UTF-8) compiled into the build tree, so that
+# the tests of locale independence run on a machine that has no such locale
+# installed (a fresh Debian has none; localedef reads the definitions of
+# Debian's locales package). The tests that set LOCPATH to it find it.
+find_program(HAMMER_LOCALEDEF localedef)
+if(HAMMER_LOCALEDEF AND EXISTS /usr/share/i18n/locales/de_DE)
+  set(hammer_locales ${CMAKE_BINARY_DIR}/locales)
+  file(MAKE_DIRECTORY ${hammer_locales})
+  add_test(NAME locale_decimal_comma COMMAND ${HAMMER_LOCALEDEF} -i de_DE -f UTF-8 ${hammer_locales}/de_DE.UTF-8)
+  set_tests_properties(locale_decimal_comma PROPERTIES FIXTURES_SETUP hammer_decimal_comma LABELS core)
+  set_property(GLOBAL PROPERTY HAMMER_TEST_LOCPATH ${hammer_locales})
+endif()
+# hammer_add_test_locale(<test>): <test> runs with that locale on LOCPATH, where it is made.
+function(hammer_add_test_locale name)
+  get_property(locales GLOBAL PROPERTY HAMMER_TEST_LOCPATH)
+  if(locales)
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT LOCPATH=${locales} FIXTURES_REQUIRED hammer_decimal_comma)
+  endif()
+endfunction()
+hammer_add_test_locale(test_format)
 hammer_add_test(test_models SOURCES test_models.cpp LIBS hammer LABELS core)
 hammer_add_test(test_core SOURCES test_core.cpp LIBS hammer LABELS "core;concurrency")
 hammer_add_test(test_core_hierarchy SOURCES test_core_hierarchy.cpp LIBS hammer LABELS "core;concurrency")
@@ -54,6 +74,7 @@ hammer_add_test(test_writer SOURCES test_writer.cpp LIBS hammer_skeleton LABELS 
 hammer_add_test(test_angles SOURCES test_angles.cpp LIBS hammer_skeleton LABELS skeleton)
 hammer_add_test(test_features SOURCES test_features.cpp LIBS hammer_skeleton LABELS skeleton)
 hammer_add_test(test_learned SOURCES test_learned.cpp LIBS hammer_learned LABELS "learned;concurrency")
+hammer_add_test_locale(test_learned)
 
 # ---------------------------------------- the Macarena library, Nao, iCub
 hammer_add_test(test_macarena_confidence SOURCES test_macarena_confidence.cpp
@@ -216,6 +237,10 @@ if(TARGET hammer_live)
   hammer_add_test(test_live SOURCES test_live.cpp LIBS hammer_live LABELS "live;concurrency")
   hammer_add_test(test_teacher SOURCES test_teacher.cpp LIBS hammer_live LABELS "live;concurrency")
   hammer_add_test(test_control SOURCES test_control.cpp LIBS hammer_live LABELS "live;concurrency")
+endif()
+if(TARGET hammer_tools)
+  # The soak's counts: a simulated minute, twice (about a second).
+  hammer_add_test(test_soak SOURCES test_soak.cpp LIBS hammer_tools LABELS "live;reliability")
 endif()
 if(TARGET hammer_watch)
   # The live view's Foxglove server over real sockets on 127.0.0.1 (its own thread: TSan runs it).

@@ -5,6 +5,8 @@
 
 #include <clocale>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <string>
 
@@ -69,6 +71,30 @@ TEST(JsonNumber, TheFormsOfPrintf) {
   EXPECT_EQ(format::fixed(-0.004, 2), "-0.00");
 }
 
+// general() is "%g" and shortest() what "%.17g" is asked for, both of any
+// locale: the texts of messages and of numbers passed on as arguments.
+TEST(TextNumber, GeneralIsPrintfsG) {
+  for (const double v : {0.0, 0.5, -2.25, 1234567.0, 1e-5, 123456.0, 0.0001, 1e300, 3.14159265358979}) {
+    char printed[64];
+    std::snprintf(printed, sizeof printed, "%g", v);
+    EXPECT_EQ(format::general(v), printed) << v;
+    std::snprintf(printed, sizeof printed, "%.3g", v);
+    EXPECT_EQ(format::general(v, 3), printed) << v;
+  }
+  EXPECT_EQ(format::general(std::numeric_limits<double>::infinity()), "inf");
+  EXPECT_EQ(format::general(-std::numeric_limits<double>::infinity()), "-inf");
+}
+
+TEST(TextNumber, ShortestReadsBackExactly) {
+  EXPECT_EQ(format::shortest(0.1), "0.1");
+  EXPECT_EQ(format::shortest(0.25), "0.25");
+  EXPECT_EQ(format::shortest(1.0), "1");
+  EXPECT_EQ(format::shortest(1e-7), "1e-07");
+  for (const double v : {0.1, 1.0 / 3.0, 2.0 / 3.0 * 1e-300, 6.02214076e23, -0.0}) {
+    EXPECT_EQ(std::strtod(format::shortest(v).c_str(), nullptr), v) << format::shortest(v);
+  }
+}
+
 // In a locale with a decimal comma, printf writes "0,5": no JSON. The
 // writer does not ask the locale.
 TEST(JsonNumber, IgnoresADecimalCommaLocale) {
@@ -85,9 +111,11 @@ TEST(JsonNumber, IgnoresADecimalCommaLocale) {
   char printed[32];
   std::snprintf(printed, sizeof printed, "%.1f", 0.5);
   const std::string json = "[" + format::num(0.5) + "," + format::fixed(0.25, 2) + "]";
+  const std::string text = format::general(0.5) + " " + format::shortest(0.125);
   std::setlocale(LC_NUMERIC, before.c_str());
   EXPECT_EQ(std::string(printed), "0,5") << chosen << " is not a decimal-comma locale";
   EXPECT_EQ(json, "[0.5,0.25]");
+  EXPECT_EQ(text, "0.5 0.125");
 }
 
 }  // namespace

@@ -8,7 +8,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <locale>
 #include <sstream>
+#include <stdexcept>
 
 #include <hammer/core.hpp>
 #include <hammer/learned/detector.hpp>
@@ -64,6 +66,35 @@ TEST(ModelFile, WritesAndReadsBackEveryField) {
   file.clear();
   file.seekg(0);
   EXPECT_EQ(again.str(), file.str());
+}
+
+// A program that sets a decimal-comma global C++ locale (std::locale::global)
+// still writes the file readModelSet reads: 0.5, not 0,5; 1234, not 1.234.
+TEST(ModelFile, WrittenTheSameInADecimalCommaLocale) {
+  ModelSet m = raiseModels();
+  m.null.frames = 123456;
+  std::stringstream classic;
+  writeModelSet(classic, m);
+  std::locale comma;
+  bool found = false;
+  for (const char* name : {"de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8", "fr_FR.utf8"}) {
+    try {
+      comma = std::locale(name);
+      found = true;
+      break;
+    } catch (const std::runtime_error&) {
+    }
+  }
+  if (!found) GTEST_SKIP() << "no decimal-comma locale installed (ctest makes one: LOCPATH)";
+  const std::locale before = std::locale::global(comma);
+  std::ostringstream probe;
+  probe << 0.5;
+  std::stringstream file;
+  writeModelSet(file, m);
+  std::locale::global(before);
+  ASSERT_EQ(probe.str(), "0,5") << "not a decimal-comma locale";
+  EXPECT_EQ(file.str(), classic.str());
+  EXPECT_EQ(readModelSet(file, "memory").null.frames, 123456u);
 }
 
 TEST(ModelFile, ErrorsNameTheLineAndColumn) {

@@ -1,7 +1,7 @@
 """Type stubs of hammer.live: sources, the body router, banks and sinks."""
 
 import enum
-from typing import Callable, Dict, Iterator, List, Optional, Sequence, Tuple, Union
+from typing import Callable, Dict, Iterator, List, Optional, Sequence, TextIO, Tuple, Union
 
 from . import OverflowPolicy, ParseError
 from .learned import ConfidenceMode, ModelSet
@@ -12,12 +12,14 @@ class EventKind(enum.Enum):
     Decision: int
     Detection: int
     Anticipation: int
+    Execution: int
 
 class RetireReason(enum.Enum):
     Absent: int
     Capacity: int
     Requested: int
     End: int
+    ClockJump: int
 
 class Event:
     kind: EventKind
@@ -37,6 +39,20 @@ class EventSink:
     def event(self, event: Event) -> None: ...
     def notice(self, message: str) -> None: ...
 
+class JsonLinesSink:
+    """hammer-live's JSON lines, written to file (default sys.stdout): a BodyRouter's sink."""
+    def __init__(self, file: Optional[TextIO] = None) -> None: ...
+    def event(self, event: Event) -> None: ...
+    def bodyEntered(self, body: int, time: float) -> None: ...
+    def bodyRetired(self, body: int, lastSeen: float, now: float, reason: RetireReason) -> None: ...
+    def flush(self) -> None: ...
+    @staticmethod
+    def format(event: Event, latencyMs: Optional[float] = None) -> str: ...
+    @staticmethod
+    def formatEntered(body: int, time: float) -> str: ...
+    @staticmethod
+    def formatRetired(body: int, lastSeen: float, now: float, reason: RetireReason) -> str: ...
+
 class Frame:
     skeleton: Skeleton
     sequence: int
@@ -51,6 +67,8 @@ class SourceStats:
     def malformed(self) -> int: ...
     @property
     def skipped(self) -> int: ...
+    @property
+    def lost(self) -> int: ...
 
 class SkeletonSource:
     def next(self) -> Optional[Frame]: ...

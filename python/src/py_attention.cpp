@@ -9,6 +9,7 @@
 #include <hammer/attention.hpp>
 
 #include "bindings.hpp"
+#include "util/format.hpp"
 
 namespace HAMMER {
 namespace python {
@@ -103,8 +104,8 @@ void defineAttention(py::module_& m) {
       .def_readwrite("saliency", &AttentionRequest::saliency)
       .def("__repr__", [](const AttentionRequest& r) {
         return "AttentionRequest(pair=" + std::to_string(r.pair) +
-               ", confidence=" + std::to_string(r.confidence) + ", saliency=" + std::to_string(r.saliency) +
-               ")";
+               ", confidence=" + format::fixed(r.confidence, 6) +
+               ", saliency=" + format::fixed(r.saliency, 6) + ")";
       });
   m.def("confidenceSaliency", &confidenceSaliency, "request"_a,
         "The pair's confidence (the paper's saliency).");

@@ -13,6 +13,7 @@
 #include <hammer/train/recordings.hpp>
 
 #include "recording.hpp"
+#include "util/format.hpp"
 
 namespace HAMMER {
 namespace python {
@@ -399,8 +400,9 @@ void defineLearned(py::module_& parent) {
       .def_readonly("leadingSince", &GestureDetection::leadingSince,
                     "Timestamp of the first frame of the run in which it led every pair.")
       .def("__repr__", [](const GestureDetection& d) {
-        return "GestureDetection(gesture=" + std::to_string(d.gesture) + ", time=" + std::to_string(d.time) +
-               ", score=" + std::to_string(d.score) + ", trigger=" + triggerName(d) + ")";
+        return "GestureDetection(gesture=" + std::to_string(d.gesture) +
+               ", time=" + format::fixed(d.time, 6) + ", score=" + format::fixed(d.score, 6) +
+               ", trigger=" + triggerName(d) + ")";
       });
   py::class_<GestureRecogniser>(m, "GestureRecogniser",
                                 "The learned gestures of one person, frame by frame, with the model file's "

@@ -3,9 +3,11 @@
 
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <exception>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include <deque>
 #include <mutex>
@@ -19,6 +21,7 @@
 
 #include "macarena_bank.hpp"
 #include "recording.hpp"
+#include "util/format.hpp"
 
 namespace HAMMER {
 namespace python {
@@ -101,6 +104,26 @@ class PySink : public EventSink {
   std::shared_ptr<PendingError> pending_;
 };
 
+// The sink a Python bank is handed: an event made in Python cannot say when
+// its frame arrived (Event has no arrival in Python), so it gets the
+// arrival of the frame the bank is handling, as a C++ bank sets it; its
+// latency_ms is then the real one, not the time since the clock's epoch.
+class ArrivalSink : public EventSink {
+ public:
+  ArrivalSink(EventSink& next, Clock::time_point arrival) : next_(next), arrival_(arrival) {}
+  void event(const Event& event) override {
+    if (event.arrival != Clock::time_point{}) return next_.event(event);
+    Event stamped = event;
+    stamped.arrival = arrival_;
+    next_.event(stamped);
+  }
+  void notice(const std::string& message) override { next_.notice(message); }
+
+ private:
+  EventSink& next_;
+  Clock::time_point arrival_;
+};
+
 // A bank written in Python: an object with frame(frame, sink) and, if it
 // likes, retire(sink). An Error it raises (hammer.MissingJointError, ...) is
 // the router's to report, as for a C++ bank; anything else stops the run.
@@ -112,14 +135,16 @@ class PyBank : public BodyBank {
   void retire(EventSink& sink) override { call("retire", nullptr, sink); }
 
  private:
-  void call(const char* method, const Frame* frame, EventSink& sink) {
+  void call(const char* method, const Frame* frame, EventSink& next) {
     GilAcquire gil;
     const py::object& bank = bank_.object();
     if (!hasMethod(bank, method)) {
       if (frame == nullptr) return;
       throw UsageError("a bank (" + pythonTypeName(bank) + ") has no frame(frame, sink) method");
     }
-    const py::object s = py::cast(&sink, py::return_value_policy::reference);
+    // At retirement no frame completes an event: its latency starts now.
+    ArrivalSink sink(next, frame != nullptr ? frame->arrival : Clock::now());
+    const py::object s = py::cast(static_cast<EventSink*>(&sink), py::return_value_policy::reference);
     try {
       if (frame != nullptr) {
         callPython(PyRef(bank.attr(method)), *frame, s);
@@ -222,6 +247,37 @@ py::dict numbersOf(const Event& e) {
   return d;
 }
 
+// hammer-live's JSON lines (live::JsonLinesSink) written to a Python file
+// object: what a Python program passes as a router's sink to print them.
+class PyJsonLines {
+ public:
+  explicit PyJsonLines(py::object file) : file_(std::move(file)) {}
+  void event(const Event& e) { write(JsonLinesSink::format(e)); }
+  void bodyEntered(std::int64_t body, double time) { write(JsonLinesSink::formatEntered(body, time)); }
+  void bodyRetired(std::int64_t body, double lastSeen, double now, RetireReason reason) {
+    write(JsonLinesSink::formatRetired(body, lastSeen, now, reason));
+  }
+  void flush() {
+    if (hasMethod(file_, "flush")) file_.attr("flush")();
+  }
+  // The latency written is @p latencyMs if given, else measured now.
+  static std::string format(const Event& e, const py::object& latencyMs) {
+    if (latencyMs.is_none()) return JsonLinesSink::format(e);
+    const std::chrono::duration<double, std::milli> latency(latencyMs.cast<double>());
+    return JsonLinesSink::format(e, e.arrival + std::chrono::duration_cast<Clock::duration>(latency));
+  }
+
+ private:
+  // A line at a time and flushed, as JsonLinesSink does, so that a reader
+  // at the other end of a pipe sees each at once.
+  void write(std::string line) {
+    line += '\n';
+    file_.attr("write")(line);
+    flush();
+  }
+  py::object file_;
+};
+
 // A Teacher and what it told since news() was last called (its notify
 // runs on the learning thread, which never takes the GIL: Python reads
 // the news when it asks).
@@ -282,7 +338,8 @@ void defineLive(py::module_& parent) {
       .value("Absent", RetireReason::Absent)
       .value("Capacity", RetireReason::Capacity)
       .value("Requested", RetireReason::Requested)
-      .value("End", RetireReason::End);
+      .value("End", RetireReason::End)
+      .value("ClockJump", RetireReason::ClockJump);
 
   py::class_<Event>(m, "Event",
                     "One decision or detection of one body. Learned gestures: label = the gesture's name, "
@@ -309,7 +366,7 @@ void defineLive(py::module_& parent) {
           "The JSON line hammer-live --events writes for it (latency_ms measured now).")
       .def("__repr__", [](const Event& e) {
         return "<hammer.live.Event " + std::string(toString(e.kind)) + " body " + std::to_string(e.body) +
-               " '" + e.label + "' at " + std::to_string(e.time) + ">";
+               " '" + e.label + "' at " + format::fixed(e.time, 6) + ">";
       });
 
   py::class_<EventSink>(
@@ -318,6 +375,27 @@ void defineLive(py::module_& parent) {
       "Valid only during the bank's call.")
       .def("event", &EventSink::event, "event"_a)
       .def("notice", &EventSink::notice, "message"_a);
+
+  py::class_<PyJsonLines>(
+      m, "JsonLinesSink",
+      "hammer-live's JSON lines (docs/live.md), one line per event and per body entered or retired, "
+      "written to file (default: sys.stdout) and flushed: pass it to a BodyRouter as its sink. The "
+      "static format, formatEntered and formatRetired give the lines themselves.")
+      .def(py::init([](const py::object& file) {
+             return PyJsonLines(file.is_none() ? py::module_::import("sys").attr("stdout") : file);
+           }),
+           "file"_a = py::none())
+      .def("event", &PyJsonLines::event, "event"_a)
+      .def("bodyEntered", &PyJsonLines::bodyEntered, "body"_a, "time"_a)
+      .def("bodyRetired", &PyJsonLines::bodyRetired, "body"_a, "lastSeen"_a, "now"_a, "reason"_a)
+      .def("flush", &PyJsonLines::flush)
+      .def_static("format", &PyJsonLines::format, "event"_a, "latencyMs"_a = py::none(),
+                  "The JSON line of event (no line break); latency_ms is latencyMs if given, else "
+                  "measured now from the arrival of the frame that completed the event.")
+      .def_static("formatEntered", &JsonLinesSink::formatEntered, "body"_a, "time"_a,
+                  "The line of kind 'entered' of a body's first frame.")
+      .def_static("formatRetired", &JsonLinesSink::formatRetired, "body"_a, "lastSeen"_a, "now"_a, "reason"_a,
+                  "The line of kind 'retired': time lastSeen, retired_at now, the reason as label.");
 
   py::class_<Frame>(m, "Frame", "One frame of one body, as a source delivers it.")
       .def(py::init([](const skeleton::Skeleton& s, std::uint64_t sequence) {
@@ -337,7 +415,10 @@ void defineLive(py::module_& parent) {
       .def_readonly("frames", &SourceStats::frames)
       .def_readonly("dropped", &SourceStats::dropped)
       .def_readonly("malformed", &SourceStats::malformed)
-      .def_readonly("skipped", &SourceStats::skipped);
+      .def_readonly("skipped", &SourceStats::skipped)
+      .def_readonly(
+          "lost", &SourceStats::lost,
+          "Datagrams the kernel dropped before they were read (UdpSource; 0 where it does not say).");
 
   using Release = py::call_guard<py::gil_scoped_release>;
   py::class_<SkeletonSource>(

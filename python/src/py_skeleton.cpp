@@ -1,13 +1,12 @@
 #include <pybind11/operators.h>
 #include <pybind11/stl.h>
 
-#include <cstdio>
-
 #include <hammer/skeleton/angles.hpp>
 #include <hammer/skeleton/readers.hpp>
 #include <hammer/skeleton/skeleton.hpp>
 
 #include "bindings.hpp"
+#include "util/format.hpp"
 
 namespace HAMMER {
 namespace python {
@@ -15,12 +14,6 @@ namespace python {
 namespace {
 
 using namespace skeleton;
-
-std::string format(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
 
 // Iteration over a reader: each frame a new Skeleton.
 py::object nextFrame(SkeletonReader& reader) {
@@ -61,7 +54,8 @@ void defineSkeleton(py::module_& parent) {
       .def("norm", &Vector3::norm)
       .def("normalized", &Vector3::normalized, "This vector scaled to length 1 (the zero vector stays zero).")
       .def("__repr__", [](const Vector3& v) {
-        return "Vector3(" + format(v.x) + ", " + format(v.y) + ", " + format(v.z) + ")";
+        return "Vector3(" + format::shortest(v.x) + ", " + format::shortest(v.y) + ", " +
+               format::shortest(v.z) + ")";
       });
   m.def("angleBetween", &angleBetween, "a"_a, "b"_a, "Angle between two directions in radians, in [0, pi].");
 

@@ -2,11 +2,14 @@
 push source, standard input, a FIFO, a real UDP socket), sinks and banks
 written in Python."""
 
+import json
+import locale
 import os
 import socket
 import subprocess
 import sys
 import threading
+import time
 
 import pytest
 
@@ -176,6 +179,76 @@ def test_python_banks_and_sink():
     assert [(e.body, e.numbers["frames"]) for e in sink.events] == [(3, 10.0), (7, 10.0), (3, 20.0), (7, 20.0),
                                                                   (3, 30.0), (7, 30.0)]
     assert router.stats().frames == 60
+
+
+def test_json_lines_sink_writes_hammer_live_lines(tmp_path):
+    # The lines of hammer-live --events (docs/live.md), parsed back as JSON:
+    # the lifecycle of both bodies around the Python bank's events.
+    path = tmp_path / "events.jsonl"
+    with open(path, "w") as out:
+        router = live.BodyRouter(CountingBank, live.JsonLinesSink(out))
+        for frame in two_bodies(10):
+            router.push(frame)
+        router.finish()
+    lines = [json.loads(line) for line in path.read_text().splitlines()]
+    assert [(line["kind"], line["body"]) for line in lines] == [
+        ("entered", 3), ("entered", 7), ("detection", 3), ("detection", 7), ("retired", 3), ("retired", 7)]
+    assert lines[2]["label"] == "tenth" and lines[2]["frames"] == 10 and lines[2]["time"] == round(9 / 30.0, 6)
+    assert lines[4] == {"body": 3, "time": round(9 / 30.0, 6), "kind": "retired", "label": "end",
+                        "retired_at": round(9 / 30.0, 6)}
+    event = live.Event()
+    event.body, event.label, event.confidence = 2, 'say "hi"\n', 0.5
+    assert live.JsonLinesSink.format(event, latencyMs=1.5) == (
+        '{"body":2,"time":0.000000,"kind":"decision","label":"say \\"hi\\"\\n","confidence":0.5000,'
+        '"start":0.000000,"index":0,"latency_ms":1.500}')
+    assert live.JsonLinesSink.formatEntered(4, 1.0) == \
+        '{"body":4,"time":1.000000,"kind":"entered","label":"first frame"}'
+    assert json.loads(live.JsonLinesSink.formatRetired(4, 1.0, 3.5, live.RetireReason.ClockJump)) == {
+        "body": 4, "time": 1.0, "kind": "retired", "label": "clock-jump", "retired_at": 3.5}
+
+
+@pytest.fixture
+def decimal_comma():
+    """LC_NUMERIC of a decimal-comma locale for the C++ code, as a host in
+    Germany has it (ctest compiles de_DE.UTF-8 into LOCPATH)."""
+    before = locale.setlocale(locale.LC_NUMERIC)
+    for name in ("de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8", "fr_FR.utf8"):
+        try:
+            locale.setlocale(locale.LC_NUMERIC, name)
+            break
+        except locale.Error:
+            continue
+    else:
+        pytest.skip("no decimal-comma locale installed (ctest makes one: LOCPATH)")
+    assert locale.localeconv()["decimal_point"] == ","
+    yield
+    locale.setlocale(locale.LC_NUMERIC, before)
+
+
+def test_outputs_ignore_a_decimal_comma_locale(decimal_comma):
+    event = live.Event()
+    event.time, event.confidence, event.numbers = 1.5, 0.25, {"progress": 0.75}
+    assert json.loads(live.JsonLinesSink.format(event, latencyMs=0.5)) == {
+        "body": 0, "time": 1.5, "kind": "decision", "label": "", "confidence": 0.25, "start": 0.0, "index": 0,
+        "latency_ms": 0.5, "progress": 0.75}
+    assert json.loads(live.JsonLinesSink.formatRetired(1, 0.5, 2.5, live.RetireReason.Absent))["retired_at"] == 2.5
+    assert repr(skeleton.Vector3(0.5, -1.25, 0.1)) == "Vector3(0.5, -1.25, 0.1)"
+
+
+def test_a_python_banks_events_carry_their_frames_arrival():
+    # An event made in Python has no arrival of its own: the router's sink
+    # gives it its frame's, so that its latency_ms is the time since that
+    # frame arrived (here bounded by the time the pushes took), not the time
+    # since the clock's epoch (the machine's uptime).
+    latencies = []
+    router = live.BodyRouter(CountingBank, lambda e: latencies.append(json.loads(e.toJson())["latency_ms"]))
+    start = time.monotonic()
+    for frame in two_bodies(10):
+        router.push(live.Frame(frame))
+    elapsed_ms = (time.monotonic() - start) * 1e3
+    router.finish()
+    assert len(latencies) == 2
+    assert all(0 <= latency <= elapsed_ms + 0.001 for latency in latencies), (latencies, elapsed_ms)
 
 
 def test_an_exception_in_python_code_reaches_the_caller():

@@ -1,11 +1,11 @@
 #include "markers.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <map>
 
 #include "hammer_msgs/msg/dds_/Skeleton_.h"
+#include "util/format.hpp"
 #include "visualization_msgs/msg/dds_/MarkerArray_.h"
 
 namespace HAMMER {
@@ -20,19 +20,14 @@ constexpr uint32_t kNanosecondsPerSecond = 1000000000u;
 AzureKinectJoint mapped(const char* name, Joint joint) { return {name, true, joint}; }
 AzureKinectJoint unmapped(const char* name) { return {name, false, Joint::Head}; }
 
-std::string number(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", v);
-  return buffer;
-}
-
 // Empty if @p p is usable, else why not.
 std::string positionProblem(const skeleton::Vector3& p) {
-  const std::string text = "(" + number(p.x) + ", " + number(p.y) + ", " + number(p.z) + ")";
+  const std::string text =
+      "(" + format::general(p.x) + ", " + format::general(p.y) + ", " + format::general(p.z) + ")";
   if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
     return "position " + text + " is not finite";
   if (std::fabs(p.x) > kMaxCoordinate || std::fabs(p.y) > kMaxCoordinate || std::fabs(p.z) > kMaxCoordinate) {
-    return "position " + text + " is out of range (more than " + number(kMaxCoordinate) + " m)";
+    return "position " + text + " is out of range (more than " + format::general(kMaxCoordinate) + " m)";
   }
   return "";
 }

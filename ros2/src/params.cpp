@@ -1,12 +1,12 @@
 #include "params.hpp"
 
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
 #include <hammer/errors.hpp>
+#include "util/format.hpp"
 
 namespace HAMMER {
 namespace ros2 {
@@ -145,9 +145,8 @@ void apply(const std::string& name, const YAML::Node& node, const std::string& l
   if (spec.type == ParameterType::String && node.Scalar().empty()) return;
   out.push_back(spec.option);
   if (spec.type == ParameterType::Double) {
-    char text[64];
-    std::snprintf(text, sizeof text, "%.17g", node.as<double>());
-    out.push_back(text);
+    // The value as the option parser reads it back, in any locale.
+    out.push_back(format::shortest(node.as<double>()));
   } else {
     out.push_back(node.Scalar());
   }

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iomanip>
 #include <istream>
+#include <locale>
 #include <ostream>
 #include <sstream>
 
@@ -631,6 +632,10 @@ void writeGaussian(std::ostream& out, const Gaussian& g) {
 void writeModelSet(std::ostream& out, const ModelSet& m) {
   validate(m);
   std::ostringstream s;
+  // The file's numbers as readModelSet reads them back (std::from_chars),
+  // whatever global C++ locale the program set: no decimal comma, no
+  // thousands separator.
+  s.imbue(std::locale::classic());
   s << std::setprecision(9);
   s << "hammer-gesture-models " << kModelFileVersion << '\n';
   for (const std::string& c : m.comments) s << "# " << c << '\n';

@@ -6,11 +6,12 @@
 #include <cctype>
 #include <charconv>
 #include <chrono>
-#include <cstdio>
 #include <utility>
 
 #include <hammer/errors.hpp>
 #include <hammer/live/recorder.hpp>
+
+#include "util/format.hpp"
 
 namespace HAMMER {
 namespace live {
@@ -71,12 +72,6 @@ double threadSeconds() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return double(t.tv_sec) + double(t.tv_nsec) * 1e-9;
-}
-
-std::string fixed(double value, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
-  return buffer;
 }
 
 ControlReply reply(bool ok, std::string text) {
@@ -309,8 +304,8 @@ ControlReply Teacher::done() {
   const std::size_t pending = g->frames.size() - g->handed;
   std::string text = g->name + ": demonstration " + std::to_string(pending) + " of " +
                      std::to_string(options_.demonstrations) + " by body " + std::to_string(teachingBody_) +
-                     " (" + std::to_string(count) + " frames, " + fixed(first, 3) + "-" + fixed(last, 3) +
-                     " s)";
+                     " (" + std::to_string(count) + " frames, " + format::fixed(first, 3) + "-" +
+                     format::fixed(last, 3) + " s)";
   if (pending >= options_.demonstrations) {
     g->handed = g->frames.size();
     queue_.push_back(g->name);
@@ -557,9 +552,9 @@ void Teacher::learn(const std::string& name) {
     meanwhile = whileLearning_;
   }
   tell(true, (fromFile ? "added demonstrations to " + name + " (" : "learned " + name + " (") +
-                 std::to_string(demonstrations) + " demonstrations) in " + fixed(seconds, 3) + " s, " +
-                 fixed(threadSeconds() - cpu, 3) + " s of CPU, while " + std::to_string(meanwhile) +
-                 " frames went on; every body recognises it from its next frame");
+                 std::to_string(demonstrations) + " demonstrations) in " + format::fixed(seconds, 3) +
+                 " s, " + format::fixed(threadSeconds() - cpu, 3) + " s of CPU, while " +
+                 std::to_string(meanwhile) + " frames went on; every body recognises it from its next frame");
 }
 
 std::shared_ptr<const learned::ModelSet> Teacher::compose() const {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include <hammer/errors.hpp>
+#include "util/format.hpp"
 
 namespace HAMMER {
 namespace macarena {
@@ -47,8 +48,8 @@ IntervalClock::Close IntervalClock::add(double time) {
   if (frames_ == 0) origin_ = time;
   if (frames_ > 0) {
     if (time < lastTime_) {
-      throw UsageError("frame time goes backwards: " + std::to_string(time) + " s after " +
-                       std::to_string(lastTime_) + " s");
+      throw UsageError("frame time goes backwards: " + format::fixed(time, 6) + " s after " +
+                       format::fixed(lastTime_, 6) + " s");
     }
     const double gap = time - lastTime_;
     if (gap > 0) {

@@ -1,7 +1,6 @@
 #include <hammer/macarena/human_model.hpp>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <ostream>
 #include <random>
@@ -9,6 +8,8 @@
 
 #include <hammer/errors.hpp>
 #include <hammer/skeleton/writer.hpp>
+
+#include "util/format.hpp"
 
 namespace HAMMER {
 namespace macarena {
@@ -92,12 +93,6 @@ class Random {
  private:
   std::mt19937_64 engine_;
 };
-
-std::string formatNumber(double v) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
 
 }  // namespace
 
@@ -342,11 +337,11 @@ std::string generatorCommandLine(const RecordingOptions& o) {
   std::ostringstream c;
   c << "hammer_generate_recording --kind "
     << (o.kind == RecordingKind::Macarena ? "macarena" : "not-macarena") << " --performances "
-    << o.performances << " --seed " << o.seed << " --rate " << formatNumber(o.rate) << " --beat "
-    << formatNumber(o.beat) << " --tempo-jitter " << formatNumber(o.tempoJitter) << " --onset-jitter "
-    << formatNumber(o.onsetJitter) << " --transition " << formatNumber(o.transitionMin) << ":"
-    << formatNumber(o.transitionMax) << " --noise " << formatNumber(o.noise) << " --sway "
-    << formatNumber(o.sway) << " --rest " << formatNumber(o.rest);
+    << o.performances << " --seed " << o.seed << " --rate " << format::shortest(o.rate) << " --beat "
+    << format::shortest(o.beat) << " --tempo-jitter " << format::shortest(o.tempoJitter) << " --onset-jitter "
+    << format::shortest(o.onsetJitter) << " --transition " << format::shortest(o.transitionMin) << ":"
+    << format::shortest(o.transitionMax) << " --noise " << format::shortest(o.noise) << " --sway "
+    << format::shortest(o.sway) << " --rest " << format::shortest(o.rest);
   return c.str();
 }
 
@@ -454,15 +449,15 @@ GeneratedRecording generateFrames(const RecordingOptions& o) {
       c.push_back("  fragment " + std::to_string(i + 1) + ": " + contents[i]);
     }
   }
-  c.push_back("tempo: beat " + formatNumber(o.beat) + " s nominal, stretched by U[0, " +
-              formatNumber(o.tempoJitter) +
+  c.push_back("tempo: beat " + format::shortest(o.beat) + " s nominal, stretched by U[0, " +
+              format::shortest(o.tempoJitter) +
               "] per performance (the song is ~103 beats/min = 0.58 s: slowed so that every "
               "figure spans two 15-frame decision intervals)");
   c.push_back(
       "labels: left_pose,right_pose = the pose each arm holds or, during a "
       "transition, moves into");
-  c.push_back("sensor noise: Gaussian, sigma " + formatNumber(o.noise) +
-              " m on every coordinate of every joint; " + formatNumber(o.rate) +
+  c.push_back("sensor noise: Gaussian, sigma " + format::shortest(o.noise) +
+              " m on every coordinate of every joint; " + format::shortest(o.rate) +
               " frames/s; NITE 15 joints; metres, sensor frame (docs/recording_format.md)");
   c.push_back("see docs/recordings.md");
   return rec;

@@ -6,6 +6,7 @@
 
 #include <hammer/errors.hpp>
 #include <hammer/skeleton/angles.hpp>
+#include "util/format.hpp"
 
 namespace HAMMER {
 namespace macarena {
@@ -64,8 +65,8 @@ void MacarenaRecogniser::step(const skeleton::Skeleton& frame) {
   decisions_.clear();
   detections_.clear();
   if (!std::isfinite(frame.time) || (dance_->clock().frames() > 0 && frame.time < lastTime_)) {
-    throw UsageError("frame time " + std::to_string(frame.time) + " s is not after the previous frame's (" +
-                     std::to_string(lastTime_) + " s)");
+    throw UsageError("frame time " + format::fixed(frame.time, 6) + " s is not after the previous frame's (" +
+                     format::fixed(lastTime_, 6) + " s)");
   }
   State::Ptr state = skeleton::armAngleState(frame);
   state->put<double>(kTimeAspect, frame.time);

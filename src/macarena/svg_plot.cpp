@@ -216,7 +216,8 @@ void ConfidencePlot::writeCsv(std::ostream& out) const {
   if (!truth_.empty()) out << ",truth_left,truth_right";
   out << '\n';
   for (std::size_t f = 0; f < frames_; ++f) {
-    out << f << ',' << format::fixed(times_[f], 6);
+    // std::to_string: no thousands separator, whatever locale the caller's stream has.
+    out << std::to_string(f) << ',' << format::fixed(times_[f], 6);
     for (std::size_t i = 0; i < names.size(); ++i) out << ',' << format::fixed(series_[i][f], 6);
     if (!truth_.empty()) {
       const Figure& t = f < truth_.size() ? truth_[f] : truth_.back();

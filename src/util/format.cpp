@@ -34,6 +34,19 @@ std::string fixed(double v, int decimals) {
   return out;
 }
 
+std::string general(double v, int precision) {
+  char buffer[kNumberBuffer];
+  const std::to_chars_result r =
+      std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general, precision);
+  return std::string(buffer, r.ptr);
+}
+
+std::string shortest(double v) {
+  char buffer[kNumberBuffer];
+  const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, r.ptr);
+}
+
 std::string pad(const std::string& s, std::size_t width) {
   return s.size() >= width ? s : s + std::string(width - s.size(), ' ');
 }

@@ -12,6 +12,18 @@ namespace format {
 
 /** @p v with @p decimals digits after the point (as "%.*f", in any locale). */
 std::string fixed(double v, int decimals);
+/**
+ * @p v with @p precision significant digits, as "%.*g" writes it in the C
+ * locale (exponent when it is below -4 or at least @p precision, trailing
+ * zeros dropped), in any locale; "inf", "-inf" or "nan" if not finite.
+ */
+std::string general(double v, int precision = 6);
+/**
+ * The shortest text that reads back as exactly @p v (what "%.17g" is asked
+ * for, without its noise: 0.1, not 0.10000000000000001), in any locale;
+ * "inf", "-inf" or "nan" if not finite.
+ */
+std::string shortest(double v);
 /** @p s padded with spaces on the right (left-aligned) to @p width. */
 std::string pad(const std::string& s, std::size_t width);
 /** @p s padded with spaces on the left (right-aligned) to @p width. */

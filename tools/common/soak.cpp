@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <ostream>
-#include <streambuf>
 #include <thread>
 #include <vector>
 
@@ -18,30 +17,11 @@
 #include <hammer/macarena/nao/nao_models.hpp>
 #include <hammer/macarena/runner.hpp>
 #include "macarena_bank.hpp"
+#include "null_stream.hpp"
+#include "program.hpp"
 
 namespace HAMMER {
 namespace tools {
-
-namespace {
-
-/** Discards what is written (the JSON lines are formatted, not stored). */
-class NullBuffer : public std::streambuf {
- protected:
-  int_type overflow(int_type c) override { return traits_type::not_eof(c); }
-  std::streamsize xsputn(const char*, std::streamsize n) override { return n; }
-};
-
-class Counter : public live::EventSink {
- public:
-  void event(const live::Event& e) override {
-    if (e.kind == live::EventKind::Execution) return;
-    ++(e.kind == live::EventKind::Decision ? decisions : detections);
-  }
-  std::uint64_t decisions = 0;
-  std::uint64_t detections = 0;
-};
-
-}  // namespace
 
 SoakResult runSoak(const SoakOptions& o) {
   if (!(o.minutes > 0) || o.bodies == 0 || !(o.stay > 0) || o.gap < 0 || o.warmupMinutes < 0 ||
@@ -61,7 +41,9 @@ SoakResult runSoak(const SoakOptions& o) {
   std::ostream nullStream(&nullBuffer);
   live::JsonLinesSink json(nullStream);
   live::LatencyRecorder latency;
-  Counter counter;
+  // hammer-live's counter (program.hpp): an anticipation, a gesture seen
+  // coming, is neither a decision nor a detection.
+  EventCounter counter;
   live::FanoutSink sink;
   sink.add(json);
   sink.add(latency);
@@ -131,8 +113,8 @@ SoakResult runSoak(const SoakOptions& o) {
   const live::RouterStats stats = router.stats();
   r.bodies = stats.created;
   r.retired = stats.retired;
-  r.decisions = counter.decisions;
-  r.detections = counter.detections;
+  r.decisions = counter.decisions();
+  r.detections = counter.detections();
   r.latencyP50 = latency.percentile(0.5);
   r.latencyP99 = latency.percentile(0.99);
   return r;

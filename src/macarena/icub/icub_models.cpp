@@ -6,6 +6,7 @@
 #include <hammer/skeleton/angles.hpp>
 
 #include <hammer/macarena/icub/icub_imitation.hpp>
+#include "util/format.hpp"
 
 namespace HAMMER {
 namespace macarena {
@@ -64,7 +65,7 @@ State::KPtr IcubForwardModel::execute(const Signals::KPtr& signals) {
       fixed ? interpreter_->settle(moved) : interpreter_->waitMotionDone(moved, options_.settleTimeout);
   if (!settled) {
     throw Error(std::string("iCub ") + armName(arm) + " arm did not settle within " +
-                std::to_string(fixed ? interpreter_->options().fixedWait : options_.settleTimeout) + " s");
+                format::fixed(fixed ? interpreter_->options().fixedWait : options_.settleTimeout, 6) + " s");
   }
   const EncoderReading reading = interpreter_->encoders(moved);
   const std::array<double, 3> angles = armAnglesAt(arm, reading.positions);
