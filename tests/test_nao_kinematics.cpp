@@ -15,6 +15,8 @@
 #include <hammer/macarena/nao/nao_kinematics.hpp>
 #include <hammer/macarena/nao/nao_models.hpp>
 
+#include "support/threads.hpp"
+
 using namespace HAMMER;
 using namespace HAMMER::macarena;
 using namespace HAMMER::macarena::nao;
@@ -254,7 +256,7 @@ TEST(NaoModels, ThePoseFamilyGivesThePairsConfidencesBitForBit) {
     }
     states.push_back(s);
   }
-  for (std::size_t threads : {1u, 2u, 4u}) {
+  for (const std::size_t threads : HAMMER::testing::threadCounts()) {
     CoreOptions coreOptions;
     coreOptions.threads = threads;
     coreOptions.inlineThreshold = std::chrono::nanoseconds(0);

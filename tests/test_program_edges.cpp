@@ -298,7 +298,7 @@ TEST(HammerLiveInput, NoUsableFrameIsAFailure) {
 
 // The synthetic model file of the unit tests, its feature named @p feature.
 std::string modelFile(const std::string& name, const std::string& feature) {
-  const std::string path = tempPath(name);
+  std::string path = tempPath(name);
   std::ofstream out(path);
   HAMMER::learned::writeModelSet(out, HAMMER::testing::raiseModels(feature));
   return path;
