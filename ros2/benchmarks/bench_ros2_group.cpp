@@ -9,24 +9,35 @@
 //                        peer receiving each of its bodies' `entered` from
 //                        the member that takes it over. Target: two leases
 //                        and one frame (2,033 ms).
+//   BM_ThreeBridgesAgainstOne
+//                        per-body decision latency of three bridges in a
+//                        group against one bridge alone, 12 bodies: four
+//                        pairs of scenarios interleaved in one run (1, 3,
+//                        3, 1, 1, 3, 3, 1), the ratio of each pair's
+//                        percentiles (target: p50 within 10 %), their
+//                        median, smallest and largest, and the load average
+//                        before each scenario.
 //   BM_DecisionLatency   per-body decision latency: from the peer writing
 //                        the frame that completes a decision interval to the
 //                        peer receiving that body's decision, for BRIDGES
 //                        bridges (1: no group; 3: one group) and BODIES
-//                        bodies in all. With 12 bodies, three bridges are
-//                        compared with one (counters *_vs_1_bridge: the
-//                        ratio of the two runs, target ≤ 1.10); the sweep
-//                        gives the bodies one bridge (and three) keep at
-//                        p99 ≤ 10 ms.
+//                        bodies in all: the bodies one bridge (and three)
+//                        keep at p99 <= 10 ms.
 //
 // Counters p50_ms, p99_ms, max_ms: percentiles over every sample of the run
 // (a body's decision, or a body's failover); samples; expected (decisions
-// the frames complete). Iteration time: the p50 (manual time).
+// the frames complete); cpu_ms_per_s: CPU time (user + system, every
+// thread) of the busiest bridge per second of frames, and of all bridges
+// (cpu_ms_per_s_all); most_bodies: the bodies the busiest bridge owns.
+// Iteration time: the p50 (manual time).
 //
-//   nice build/bench_ros2_group                       (about 6 minutes)
+//   nice build/bench_ros2_group                       (about 8 minutes)
 //   nice build/bench_ros2_group --benchmark_filter=Failover
+//   nice build/bench_ros2_group --benchmark_filter=AgainstOne
 //
-// Every process is started and stopped here (BridgeProcess); each scenario
+// HAMMER_BENCH_BRIDGE=PATH runs another hammer-ros2 than the build's (two
+// builds compared on one machine). Every process is started and stopped
+// here (BridgeProcess); each scenario
 // gets a domain of its own (HAMMER_ROS2_DOMAIN, default 170, plus its
 // number), so a killed bridge's leftovers never meet the next scenario.
 
@@ -81,6 +92,11 @@ unsigned scenarioDomain() {
   return std::min(base, 212u) + (next++ % 20);
 }
 
+std::string bridgeProgram() {
+  const char* other = std::getenv("HAMMER_BENCH_BRIDGE");
+  return other != nullptr && *other != '\0' ? other : HAMMER_ROS2_BRIDGE;
+}
+
 struct Percentiles {
   double p50 = 0, p99 = 0, max = 0;
   std::size_t samples = 0;
@@ -125,7 +141,7 @@ class Fleet {
       if (grouped_) args.insert(args.end(), {"--group", kGroup});
       args.insert(args.end(), {"--ros-args", "-r", "__node:=" + name});
       bridges_[name].reset(
-          new peer::BridgeProcess(HAMMER_ROS2_BRIDGE, args, "/tmp/hammer_bench_ros2_group_" + name + ".log"));
+          new peer::BridgeProcess(bridgeProgram(), args, "/tmp/hammer_bench_ros2_group_" + name + ".log"));
       live_.insert(name);
     }
   }
@@ -253,6 +269,23 @@ class Fleet {
     return false;
   }
 
+  /** CPU seconds each live bridge has used so far. */
+  std::vector<double> cpu() const {
+    std::vector<double> out;
+    for (const std::string& n : live_) out.push_back(bridges_.at(n)->cpuSeconds());
+    return out;
+  }
+
+  /** The most bodies of 1..@p bodies that one live bridge owns. */
+  int mostBodies(int bodies) const {
+    if (!grouped_) return bodies;
+    std::map<std::string, int> owned;
+    for (int b = 1; b <= bodies; ++b) ++owned[ownerOf(b)];
+    int most = 0;
+    for (const auto& o : owned) most = std::max(most, o.second);
+    return most;
+  }
+
   /** What the bridges wrote (for an error message). */
   std::string logs() const {
     std::string out;
@@ -328,53 +361,154 @@ void BM_Failover(benchmark::State& state) {
 }
 BENCHMARK(BM_Failover)->UseManualTime()->Iterations(5)->Unit(benchmark::kMillisecond);
 
-// p50 and p99 of the 1-bridge run of each body count, for the ratios of the 3-bridge run.
-std::map<int, Percentiles>& oneBridge() {
-  static std::map<int, Percentiles> runs;
-  return runs;
+/** One latency scenario: what the peer measured and what the bridges used. */
+struct LatencyRun {
+  Percentiles latency;
+  std::size_t decisions = 0;
+  double cpuMax = 0;  // CPU seconds per second of frames, the busiest bridge
+  double cpuAll = 0;  // the same, all bridges
+  int mostBodies = 0;
+  std::string error;  // empty if the scenario ran
+};
+
+/** @p bridges bridges (a group if more than one), @p bodies bodies, kIntervals timed intervals. */
+LatencyRun latencyRun(int bridges, int bodies) {
+  LatencyRun run;
+  Fleet fleet(bridges, bodies);
+  if (!fleet.ready()) {
+    run.error = "the bridges did not start: " + fleet.logs();
+    return run;
+  }
+  run.mostBodies = fleet.mostBodies(bodies);
+  const std::vector<double> cpuBefore = fleet.cpu();
+  const auto began = Clock::now();
+  const std::size_t frames = kWarmupFrames + kIntervals * kFramesPerInterval;
+  fleet.stream(0, frames, bodies, [](std::size_t) { return true; });
+  if (!fleet.drain()) {
+    run.error = "the bridges did not report the last probe: " + fleet.logs();
+    return run;
+  }
+  const std::vector<double> cpuAfter = fleet.cpu();
+  const double seconds = std::chrono::duration<double>(Clock::now() - began).count();
+  for (std::size_t i = 0; i < cpuAfter.size() && i < cpuBefore.size(); ++i) {
+    const double used = (cpuAfter[i] - cpuBefore[i]) / seconds;
+    run.cpuMax = std::max(run.cpuMax, used);
+    run.cpuAll += used;
+  }
+  run.latency = percentiles(fleet.decisionLatencies(kWarmupFrames, run.decisions));
+  return run;
+}
+
+void setCounters(benchmark::State& state, const LatencyRun& run, int bodies) {
+  setCounters(state, run.latency);
+  state.counters["expected"] = static_cast<double>(kIntervals * static_cast<std::size_t>(bodies));
+  state.counters["cpu_ms_per_s"] = run.cpuMax * 1e3;
+  state.counters["cpu_ms_per_s_all"] = run.cpuAll * 1e3;
+  state.counters["most_bodies"] = run.mostBodies;
+}
+
+double loadAverage() {
+  double load[1] = {0};
+  return getloadavg(load, 1) == 1 ? load[0] : -1;
 }
 
 void BM_DecisionLatency(benchmark::State& state) {
   const int bridges = static_cast<int>(state.range(0)), bodies = static_cast<int>(state.range(1));
-  Percentiles p;
-  std::size_t decisions = 0;
+  LatencyRun run;
   for (auto _ : state) {
-    Fleet fleet(bridges, bodies);
-    if (!fleet.ready()) {
-      state.SkipWithError(("the bridges did not start: " + fleet.logs()).c_str());
+    run = latencyRun(bridges, bodies);
+    if (!run.error.empty()) {
+      state.SkipWithError(run.error.c_str());
       return;
     }
-    const std::size_t frames = kWarmupFrames + kIntervals * kFramesPerInterval;
-    fleet.stream(0, frames, bodies, [](std::size_t) { return true; });
-    if (!fleet.drain()) {
-      state.SkipWithError(("the bridges did not report the last probe: " + fleet.logs()).c_str());
-      return;
-    }
-    p = percentiles(fleet.decisionLatencies(kWarmupFrames, decisions));
-    state.SetIterationTime(p.p50);
+    state.SetIterationTime(run.latency.p50);
   }
-  setCounters(state, p);
-  state.counters["expected"] = static_cast<double>(kIntervals * static_cast<std::size_t>(bodies));
+  setCounters(state, run, bodies);
   state.counters["bodies_per_bridge"] = static_cast<double>(bodies) / bridges;
-  if (bridges == 1) {
-    oneBridge()[bodies] = p;
-  } else if (oneBridge().count(bodies) != 0 && oneBridge()[bodies].p50 > 0) {
-    state.counters["p50_vs_1_bridge"] = p.p50 / oneBridge()[bodies].p50;
-    state.counters["p99_vs_1_bridge"] = p.p99 / oneBridge()[bodies].p99;
-  }
 }
-// The comparison first (one bridge, then three, 12 bodies), then the sweeps.
+// The bodies one bridge keeps, then what three bridges keep.
 BENCHMARK(BM_DecisionLatency)
     ->ArgNames({"bridges", "bodies"})
-    ->Args({1, 12})
-    ->Args({3, 12})
     ->Args({1, 4})
+    ->Args({1, 12})
     ->Args({1, 24})
     ->Args({1, 36})
     ->Args({1, 48})
+    ->Args({3, 12})
     ->Args({3, 36})
     ->Args({3, 72})
     ->Args({3, 108})
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+
+struct Spread {
+  double median = 0, min = 0, max = 0;
+};
+
+Spread spread(std::vector<double> values) {
+  Spread s;
+  if (values.empty()) return s;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  s.median = n % 2 == 1 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2;
+  s.min = values.front();
+  s.max = values.back();
+  return s;
+}
+
+void BM_ThreeBridgesAgainstOne(benchmark::State& state) {
+  const int bodies = static_cast<int>(state.range(0));
+  constexpr int kPairs = 4;
+  std::vector<double> p50, p99, cpu, threeP50;
+  for (auto _ : state) {
+    for (int pair = 0; pair < kPairs; ++pair) {
+      // 1, 3, then 3, 1: a drift of the machine's load over the run weighs on both sides alike.
+      const int order[2] = {pair % 2 == 0 ? 1 : 3, pair % 2 == 0 ? 3 : 1};
+      LatencyRun runs[2];
+      double loads[2] = {0, 0};
+      for (int k = 0; k < 2; ++k) {
+        loads[k] = loadAverage();
+        runs[k] = latencyRun(order[k], bodies);
+        if (!runs[k].error.empty()) {
+          state.SkipWithError(runs[k].error.c_str());
+          return;
+        }
+      }
+      const LatencyRun& one = order[0] == 1 ? runs[0] : runs[1];
+      const LatencyRun& three = order[0] == 1 ? runs[1] : runs[0];
+      p50.push_back(three.latency.p50 / one.latency.p50);
+      threeP50.push_back(three.latency.p50);
+      p99.push_back(three.latency.p99 / one.latency.p99);
+      cpu.push_back(three.cpuMax / one.cpuMax);
+      for (int k = 0; k < 2; ++k) {
+        const LatencyRun& r = runs[k];
+        std::fprintf(stderr,
+                     "pair %d, %d bridge%s (load %.1f): p50 %.2f ms, p99 %.2f ms, %zu of %zu decisions, "
+                     "busiest bridge %d bodies, %.0f ms CPU/s (all %.0f)\n",
+                     pair + 1, order[k], order[k] == 1 ? "" : "s", loads[k], r.latency.p50 * 1e3,
+                     r.latency.p99 * 1e3, r.decisions, kIntervals * static_cast<std::size_t>(bodies),
+                     r.mostBodies, r.cpuMax * 1e3, r.cpuAll * 1e3);
+      }
+      std::fprintf(stderr, "pair %d: 3 bridges / 1 bridge: p50 %.2f, p99 %.2f, busiest CPU %.2f\n", pair + 1,
+                   p50.back(), p99.back(), cpu.back());
+    }
+    state.SetIterationTime(threeP50.empty() ? 0 : spread(threeP50).median);
+  }
+  const auto put = [&](const char* name, const std::vector<double>& values) {
+    const Spread s = spread(values);
+    state.counters[std::string(name) + "_median"] = s.median;
+    state.counters[std::string(name) + "_min"] = s.min;
+    state.counters[std::string(name) + "_max"] = s.max;
+  };
+  put("p50_3_vs_1", p50);
+  put("p99_3_vs_1", p99);
+  put("cpu_3_vs_1", cpu);
+  state.counters["target"] = 1.10;
+}
+BENCHMARK(BM_ThreeBridgesAgainstOne)
+    ->ArgNames({"bodies"})
+    ->Arg(12)
     ->UseManualTime()
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstring>
 #include <iostream>
 #include <vector>
 
@@ -308,19 +309,21 @@ void Bridge::rebalance() {
   std::cerr << ("hammer-ros2: " + text + "\n") << std::flush;
 }
 
-void Bridge::pass(std::vector<BodyFrame>& frames, live::Clock::time_point arrival) {
-  const auto now = Group::Clock::now();
-  for (BodyFrame& f : frames) {
-    if (group_ && !group_->owns(f.body, now)) continue;
-    if (haveBodyList_ && trackedBodies_.count(f.body) == 0) {
-      if (gatedBodies_.insert(f.body).second) {
-        source_.reportError(ParseError(inputTopic_, messages_.load(), 0,
-                                       "body \"" + f.body + "\" is not in the body list " +
-                                           options_.bodiesTopic +
-                                           "; its frames are ignored until it is listed"));
-      }
-      continue;
+bool Bridge::wanted(const std::string& body, Group::Clock::time_point now) {
+  if (group_ && !group_->owns(body, now)) return false;
+  if (haveBodyList_ && trackedBodies_.count(body) == 0) {
+    if (gatedBodies_.insert(body).second) {
+      source_.reportError(ParseError(inputTopic_, messages_.load(), 0,
+                                     "body \"" + body + "\" is not in the body list " + options_.bodiesTopic +
+                                         "; its frames are ignored until it is listed"));
     }
+    return false;
+  }
+  return true;
+}
+
+void Bridge::pass(std::vector<BodyFrame>& frames, live::Clock::time_point arrival) {
+  for (BodyFrame& f : frames) {
     if (f.frame.trackedCount() == 0) {
       source_.countSkipped();
       continue;
@@ -338,15 +341,30 @@ void Bridge::takeInput() {
       source_.reportError(ParseError(inputTopic_, messages_.load(), 0, p));
     problems.clear();
   };
+  // The bodies of another member, or not in the body list, are skipped as each message is read.
+  const BodyFilter filter = [this](const std::string& body) { return wanted(body, Group::Clock::now()); };
   if (options_.input == InputKind::Markers) {
-    takeAll<visualization_msgs_msg_dds__MarkerArray_>(
-        inputReader_, [&](const visualization_msgs_msg_dds__MarkerArray_& m) {
-          const live::Clock::time_point arrival = live::Clock::now();
-          ++messages_;
-          std::vector<BodyFrame> frames = framesFromMarkers(m, problems);
-          report();
-          pass(frames, arrival);
-        });
+    takeAllSerialized(inputReader_, [&](const SerializedSample& s) {
+      const live::Clock::time_point arrival = live::Clock::now();
+      ++messages_;
+      std::vector<BodyFrame> frames;
+      if (!framesFromMarkersCdr(s.data(), s.size(), frames, problems, filter)) {
+        // Not in ROS 2's encoding: Cyclone DDS's deserializer builds the whole message.
+        visualization_msgs_msg_dds__MarkerArray_ m;
+        std::memset(&m, 0, sizeof m);
+        struct Free {
+          visualization_msgs_msg_dds__MarkerArray_& m;
+          ~Free() { dds_sample_free(&m, &markerArrayType(), DDS_FREE_CONTENTS); }
+        } free{m};
+        if (s.deserialize(&m)) {
+          frames = framesFromMarkers(m, problems, filter);
+        } else {
+          problems.push_back("a MarkerArray that could not be deserialized");
+        }
+      }
+      report();
+      pass(frames, arrival);
+    });
   } else if (options_.input == InputKind::Tf) {
     // The fixed joints first, so that the chains of the frames below can use them.
     if (tfStaticReader_ != 0) {
@@ -360,7 +378,7 @@ void Bridge::takeInput() {
     takeAll<tf2_msgs_msg_dds__TFMessage_>(inputReader_, [&](const tf2_msgs_msg_dds__TFMessage_& m) {
       const live::Clock::time_point arrival = live::Clock::now();
       ++messages_;
-      std::vector<BodyFrame> frames = tfBodies_.take(m, problems);
+      std::vector<BodyFrame> frames = tfBodies_.take(m, problems, filter);
       report();
       pass(frames, arrival);
     });
@@ -368,7 +386,7 @@ void Bridge::takeInput() {
     takeAll<hammer_msgs_msg_dds__Skeleton_>(inputReader_, [&](const hammer_msgs_msg_dds__Skeleton_& m) {
       const live::Clock::time_point arrival = live::Clock::now();
       ++messages_;
-      std::vector<BodyFrame> frames = framesFromSkeleton(m, problems);
+      std::vector<BodyFrame> frames = framesFromSkeleton(m, problems, filter);
       report();
       pass(frames, arrival);
     });

@@ -28,7 +28,10 @@
  * its absence time); a body that reappears gets a new bank.
  *
  * With BridgeOptions::group, the bridge is a member of that group
- * (group.hpp): it passes on the frames of the bodies it owns only, retires
+ * (group.hpp): it passes on the frames of the bodies it owns only (the
+ * others are skipped as the message is read: a MarkerArray is read
+ * straight from its serialized form, and another member's bodies cost
+ * only the walk over their markers), retires
  * (label `requested`) a body that moves to another member, and publishes a
  * `notice` on the events topic each time the members it counts change.
  *
@@ -246,6 +249,7 @@ class Bridge {
   void takeInput();
   void takeBodies();
   void takeControl();
+  bool wanted(const std::string& body, Group::Clock::time_point now);
   void pass(std::vector<BodyFrame>& frames, live::Clock::time_point arrival);
   void rebalance();
 

@@ -5,6 +5,8 @@
 #include <memory>
 #include <utility>
 
+#include <dds/ddsi/ddsi_serdata.h>
+
 namespace HAMMER {
 namespace ros2 {
 
@@ -153,6 +155,51 @@ Guid Participant::guidOf(dds_entity_t entity) {
   static_assert(sizeof g.v == 16, "a DDS GUID has 16 bytes");
   std::memcpy(out.data(), g.v, out.size());
   return out;
+}
+
+bool SerializedSample::deserialize(void* sample) const {
+  return serdata_ != nullptr && ddsi_serdata_to_sample(serdata_, sample, nullptr, nullptr);
+}
+
+void takeAllSerialized(dds_entity_t reader, const std::function<void(const SerializedSample&)>& use) {
+  for (;;) {
+    struct ddsi_serdata* samples[kTakeBatch] = {nullptr};
+    dds_sample_info_t infos[kTakeBatch];
+    const dds_return_t n = dds_takecdr(reader, samples, kTakeBatch, infos, DDS_ANY_STATE);
+    if (n < 0) throw DdsError("dds_takecdr", n);
+    if (n == 0) return;
+    // Each sample taken holds a reference, released here whatever use() does.
+    struct References {
+      struct ddsi_serdata** samples;
+      dds_return_t n;
+      ~References() {
+        for (dds_return_t i = 0; i < n; ++i) {
+          if (samples[i] != nullptr) ddsi_serdata_unref(samples[i]);
+        }
+      }
+    } references{samples, n};
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data || samples[i] == nullptr) continue;
+      SerializedSample s;
+      s.serdata_ = samples[i];
+      const std::size_t size = ddsi_serdata_size(samples[i]);
+      ddsrt_iovec_t ref;
+      struct ddsi_serdata* held = ddsi_serdata_to_ser_ref(samples[i], 0, size, &ref);
+      struct Unref {
+        struct ddsi_serdata* held;
+        ddsrt_iovec_t* ref;
+        ~Unref() {
+          if (held != nullptr) ddsi_serdata_to_ser_unref(held, ref);
+        }
+      } unref{held, &ref};
+      if (held != nullptr && static_cast<std::size_t>(ref.iov_len) == size) {
+        s.data_ = static_cast<const unsigned char*>(ref.iov_base);
+        s.size_ = size;
+      }
+      use(s);
+    }
+    if (n < static_cast<dds_return_t>(kTakeBatch)) return;
+  }
 }
 
 void write(dds_entity_t writer, const void* sample, const char* what) {

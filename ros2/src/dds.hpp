@@ -16,7 +16,9 @@
  */
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 
@@ -168,6 +170,42 @@ void takeAll(dds_entity_t reader, Use&& use) {
     if (n < static_cast<dds_return_t>(kTakeBatch)) return;
   }
 }
+
+/**
+ * One sample as it arrived, still serialized: the reader of a large
+ * message picks out what it needs without Cyclone DDS building the whole
+ * C struct (every string and sequence allocated, then freed). Valid for the
+ * call of takeAllSerialized() that hands it out.
+ */
+class SerializedSample {
+ public:
+  /**
+   * The CDR encapsulation header (4 bytes) and the data after it; null if
+   * Cyclone DDS does not hold the sample in one piece.
+   */
+  const unsigned char* data() const { return data_; }
+  std::size_t size() const { return size_; }
+  /**
+   * Cyclone DDS's own deserialization into @p sample, a zeroed generated C
+   * struct of the reader's type (free it with dds_sample_free(...,
+   * DDS_FREE_CONTENTS)); false if it fails.
+   */
+  bool deserialize(void* sample) const;
+
+ private:
+  friend void takeAllSerialized(dds_entity_t, const std::function<void(const SerializedSample&)>&);
+  SerializedSample() = default;
+  struct ddsi_serdata* serdata_ = nullptr;
+  const unsigned char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+/**
+ * Takes every sample of @p reader in its serialized form and calls @p use
+ * on each valid one; every sample is released even if @p use throws.
+ * @throws DdsError if dds_takecdr fails
+ */
+void takeAllSerialized(dds_entity_t reader, const std::function<void(const SerializedSample&)>& use);
 
 /**
  * Writes @p sample (a generated C type of @p writer's topic).

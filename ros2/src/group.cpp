@@ -83,6 +83,7 @@ bool Group::update() {
     dds_return_loan(reader_, samples, n);
     if (n < 16) break;
   }
+  if (changed) ownersValid_ = false;
   return changed;
 }
 
@@ -95,7 +96,18 @@ std::set<std::string> Group::members(Clock::time_point now) const {
 
 bool Group::owns(const std::string& body, Clock::time_point now) const {
   if (!settled(now)) return false;
-  return rendezvousOwner(members(now), body) == member_;
+  // Bodies come and go (ROS4HRI ids are new for each person): a bound keeps the memory flat.
+  constexpr std::size_t kRemembered = 4096;
+  if (!ownersValid_ || owners_.size() >= kRemembered) {
+    counted_ = members(now);
+    owners_.clear();
+    ownersValid_ = true;
+  }
+  const auto known = owners_.find(body);
+  if (known != owners_.end()) return known->second;
+  const bool own = rendezvousOwner(counted_, body) == member_;
+  owners_.emplace(body, own);
+  return own;
 }
 
 }  // namespace ros2

@@ -35,6 +35,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <unordered_map>
 
 #include "dds.hpp"
 
@@ -69,7 +70,10 @@ class Group {
   bool settled(Clock::time_point now) const { return now >= settledAt_; }
   /** When this member counts itself. */
   Clock::time_point settledAt() const { return settledAt_; }
-  /** True if this member owns @p body now. */
+  /**
+   * True if this member owns @p body now. Remembered per body until the
+   * members change (a frame's bodies are looked up as it arrives).
+   */
   bool owns(const std::string& body, Clock::time_point now) const;
   /** The members counted now, this one included once settled. */
   std::set<std::string> members(Clock::time_point now) const;
@@ -83,6 +87,10 @@ class Group {
   dds_entity_t reader_ = 0;
   Clock::time_point settledAt_;
   std::map<dds_instance_handle_t, std::string> instances_;  // alive instances of other members
+  // owns() of each body since the members last changed; valid once settled.
+  mutable bool ownersValid_ = false;
+  mutable std::set<std::string> counted_;
+  mutable std::unordered_map<std::string, bool> owners_;
 };
 
 }  // namespace ros2

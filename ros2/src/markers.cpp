@@ -3,7 +3,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <iterator>
 #include <map>
+#include <utility>
 
 #include "hammer_msgs/msg/dds_/Skeleton_.h"
 #include "visualization_msgs/msg/dds_/MarkerArray_.h"
@@ -123,66 +126,256 @@ bool secondsOf(int32_t sec, uint32_t nanosec, double& seconds) {
   return true;
 }
 
+namespace {
+
+// One marker's fields that decide where its joint goes.
+struct MarkerHead {
+  uint32_t index;  // in the message
+  int32_t id;
+  int32_t action;
+  int32_t sec;
+  uint32_t nanosec;
+  const char* frameId;  // not necessarily NUL-terminated
+  std::size_t frameIdSize;
+};
+
+bool usablePosition(double x, double y, double z) {
+  return std::isfinite(x) && std::isfinite(y) && std::isfinite(z) && std::fabs(x) <= kMaxCoordinate &&
+         std::fabs(y) <= kMaxCoordinate && std::fabs(z) <= kMaxCoordinate;
+}
+
+// The frames of one MarkerArray, built marker by marker: the rules and the
+// reports of framesFromMarkers, whether the markers come from the C struct
+// or straight from the serialized message.
+class MarkerFrames {
+ public:
+  MarkerFrames(std::vector<std::string>& problems, const BodyFilter& wanted)
+      : problems_(problems), wanted_(wanted) {}
+
+  // The frame and joint marker @p m sets, or null if it sets none (ignored, refused or reported).
+  skeleton::Skeleton* target(const MarkerHead& m, const AzureKinectJoint*& joint) {
+    if (m.action != 0) return nullptr;  // DELETE / DELETEALL carry no joint
+    if (m.id < 0) {
+      problems_.push_back(where(m) + ": negative id");
+      return nullptr;
+    }
+    const long body = m.id / kMarkerIdsPerBody;
+    const int jointIndex = m.id % kMarkerIdsPerBody;
+    if (jointIndex >= kAzureKinectJointCount) {
+      problems_.push_back(where(m) + ": joint index " + std::to_string(jointIndex) +
+                          " is not an Azure Kinect joint (0.." + std::to_string(kAzureKinectJointCount - 1) +
+                          ")");
+      return nullptr;
+    }
+    auto found = slot_.find(body);
+    if (found == slot_.end()) found = slot_.emplace(body, open(m, body)).first;
+    if (found->second == kSkipped) return nullptr;
+    joint = &azureKinectJoints()[static_cast<std::size_t>(jointIndex)];
+    if (!joint->mapped) return nullptr;
+    return &frames_[found->second].frame;
+  }
+
+  // Sets the joint target() gave, at the message's position (x, y, z).
+  void set(const MarkerHead& m, const AzureKinectJoint& joint, skeleton::Skeleton& frame, double x, double y,
+           double z) {
+    // Checked as the message has it, so that the report shows the values sent.
+    if (!usablePosition(x, y, z)) {
+      problems_.push_back(where(m) + ", body " + std::to_string(m.id / kMarkerIdsPerBody) + " " + joint.name +
+                          ": " + positionProblem(skeleton::Vector3(x, y, z)) + "; joint left untracked");
+      return;
+    }
+    if (frame.has(joint.joint)) {
+      problems_.push_back(where(m) + ", body " + std::to_string(m.id / kMarkerIdsPerBody) + " " + joint.name +
+                          ": duplicate joint; the later marker is used");
+    }
+    frame.set(joint.joint, skeleton::Vector3(-x, -y, z));
+  }
+
+  std::vector<BodyFrame> take() { return std::move(frames_); }
+
+ private:
+  static constexpr std::size_t kSkipped = static_cast<std::size_t>(-1);
+
+  static std::string where(const MarkerHead& m) {
+    return "marker " + std::to_string(m.index) + " (id " + std::to_string(m.id) + ")";
+  }
+
+  // The slot of a body first seen in marker @p m, or kSkipped.
+  std::size_t open(const MarkerHead& m, long body) {
+    BodyFrame f;
+    f.body = std::to_string(body);
+    if (wanted_ && !wanted_(f.body)) return kSkipped;
+    if (!secondsOf(m.sec, m.nanosec, f.frame.time)) {
+      problems_.push_back(where(m) + ": header stamp nanosec " + std::to_string(m.nanosec) +
+                          " is not below 10^9; body " + std::to_string(body) + " skipped");
+      return kSkipped;
+    }
+    f.frameId.assign(m.frameId, m.frameIdSize);
+    frames_.push_back(std::move(f));
+    return frames_.size() - 1;
+  }
+
+  std::vector<std::string>& problems_;
+  const BodyFilter& wanted_;
+  std::vector<BodyFrame> frames_;
+  std::map<long, std::size_t> slot_;  // body id → index in frames_, or kSkipped
+};
+
+// Reads plain CDR (XCDR1) in place: primitives aligned to their size,
+// offsets counted from the end of the encapsulation header. Every read is
+// bounds-checked; a failed one leaves ok() false for good.
+class CdrReader {
+ public:
+  CdrReader(const unsigned char* data, std::size_t size) : data_(data), size_(size) {}
+
+  bool ok() const { return ok_; }
+
+  template <typename T>
+  T read() {
+    T value{};
+    if (!reserve(sizeof(T), sizeof(T))) return value;
+    std::memcpy(&value, data_ + at_, sizeof(T));
+    at_ += sizeof(T);
+    return value;
+  }
+  // @p count values of @p size bytes each.
+  void skip(std::size_t size, std::size_t count = 1) {
+    if (reserve(size, size * count)) at_ += size * count;
+  }
+  // A string: where its characters start and how many (without the NUL).
+  const char* string(std::size_t& length) {
+    length = 0;
+    const uint32_t n = read<uint32_t>();
+    if (!reserve(1, n)) return "";
+    const char* text = reinterpret_cast<const char*>(data_ + at_);
+    at_ += n;
+    if (n == 0) return "";
+    if (text[n - 1] != '\0') ok_ = false;
+    length = n - 1;
+    return text;
+  }
+  void skipString() {
+    std::size_t length = 0;
+    string(length);
+  }
+  // A sequence of elements of @p elementSize bytes whose first field has @p align bytes.
+  void skipSequence(std::size_t elementSize, std::size_t align) {
+    const uint32_t n = read<uint32_t>();
+    // An empty sequence has no padding: alignment comes with an element.
+    if (n == 0 || !reserve(align, 0)) return;
+    if (n > (size_ - at_) / elementSize) {
+      ok_ = false;
+      return;
+    }
+    at_ += static_cast<std::size_t>(n) * elementSize;
+  }
+
+ private:
+  // Aligns for a value of @p align bytes and checks that @p bytes follow.
+  bool reserve(std::size_t align, std::size_t bytes) {
+    const std::size_t aligned = (at_ + align - 1) / align * align;
+    if (!ok_ || aligned > size_ || bytes > size_ - aligned) {
+      ok_ = false;
+      return false;
+    }
+    at_ = aligned;
+    return true;
+  }
+
+  const unsigned char* data_;
+  std::size_t size_;
+  std::size_t at_ = 0;
+  bool ok_ = true;
+};
+
+bool littleEndian() {
+  const uint16_t one = 1;
+  unsigned char first = 0;
+  std::memcpy(&first, &one, 1);
+  return first == 1;
+}
+
+// The fields of a std_msgs/Header (the stamp and the frame id).
+void readHeader(CdrReader& in, int32_t& sec, uint32_t& nanosec, const char*& frameId, std::size_t& size) {
+  sec = in.read<int32_t>();
+  nanosec = in.read<uint32_t>();
+  frameId = in.string(size);
+}
+
+}  // namespace
+
 std::vector<BodyFrame> framesFromMarkers(const visualization_msgs_msg_dds__MarkerArray_& message,
-                                         std::vector<std::string>& problems) {
-  std::vector<BodyFrame> frames;
-  std::map<long, std::size_t> slot;  // body id → index in frames
+                                         std::vector<std::string>& problems, const BodyFilter& wanted) {
+  MarkerFrames frames(problems, wanted);
   const auto& markers = message.markers_;
   for (uint32_t i = 0; i < markers._length; ++i) {
     const visualization_msgs_msg_dds__Marker_& m = markers._buffer[i];
-    if (m.action_ != 0) continue;  // DELETE / DELETEALL carry no joint
-    const std::string where = "marker " + std::to_string(i) + " (id " + std::to_string(m.id_) + ")";
-    if (m.id_ < 0) {
-      problems.push_back(where + ": negative id");
-      continue;
-    }
-    const long body = m.id_ / kMarkerIdsPerBody;
-    const int jointIndex = m.id_ % kMarkerIdsPerBody;
-    if (jointIndex >= kAzureKinectJointCount) {
-      problems.push_back(where + ": joint index " + std::to_string(jointIndex) +
-                         " is not an Azure Kinect joint (0.." + std::to_string(kAzureKinectJointCount - 1) +
-                         ")");
-      continue;
-    }
-    auto found = slot.find(body);
-    if (found == slot.end()) {
-      double time = 0;
-      if (!secondsOf(m.header_.stamp_.sec_, m.header_.stamp_.nanosec_, time)) {
-        problems.push_back(where + ": header stamp nanosec " + std::to_string(m.header_.stamp_.nanosec_) +
-                           " is not below 10^9; body " + std::to_string(body) + " skipped");
-        slot.emplace(body, static_cast<std::size_t>(-1));
-        continue;
-      }
-      found = slot.emplace(body, frames.size()).first;
-      BodyFrame f;
-      f.body = std::to_string(body);
-      f.frameId = text(m.header_.frame_id_);
-      f.frame.time = time;
-      frames.push_back(std::move(f));
-    }
-    if (found->second == static_cast<std::size_t>(-1)) continue;
-    const AzureKinectJoint& joint = azureKinectJoints()[static_cast<std::size_t>(jointIndex)];
-    if (!joint.mapped) continue;
-    skeleton::Skeleton& frame = frames[found->second].frame;
+    const char* frameId = text(m.header_.frame_id_);
+    const MarkerHead head{
+        i, m.id_, m.action_, m.header_.stamp_.sec_, m.header_.stamp_.nanosec_, frameId, std::strlen(frameId)};
+    const AzureKinectJoint* joint = nullptr;
+    skeleton::Skeleton* frame = frames.target(head, joint);
     const auto& p = m.pose_.position_;
-    // Checked as the message has it, so that the report shows the values sent.
-    const std::string problem = positionProblem(skeleton::Vector3(p.x_, p.y_, p.z_));
-    if (!problem.empty()) {
-      problems.push_back(where + ", body " + std::to_string(body) + " " + joint.name + ": " + problem +
-                         "; joint left untracked");
-      continue;
-    }
-    if (frame.has(joint.joint)) {
-      problems.push_back(where + ", body " + std::to_string(body) + " " + joint.name +
-                         ": duplicate joint; the later marker is used");
-    }
-    frame.set(joint.joint, skeleton::Vector3(-p.x_, -p.y_, p.z_));
+    if (frame != nullptr) frames.set(head, *joint, *frame, p.x_, p.y_, p.z_);
   }
-  return frames;
+  return frames.take();
+}
+
+bool framesFromMarkersCdr(const unsigned char* data, std::size_t size, std::vector<BodyFrame>& frames,
+                          std::vector<std::string>& problems, const BodyFilter& wanted) {
+  // The encapsulation identifier, two bytes big-endian: 0x0001 plain CDR
+  // little-endian, 0x0000 big-endian (what ROS 2 sends on Fast DDS and
+  // Cyclone DDS alike). Read in place in this machine's order only; XCDR2
+  // and the other byte order are left to Cyclone DDS's deserializer.
+  if (data == nullptr || size < 4 || data[0] != 0 || data[1] != (littleEndian() ? 1 : 0)) return false;
+  CdrReader in(data + 4, size - 4);
+  std::vector<std::string> found;
+  MarkerFrames out(found, wanted);
+  const uint32_t count = in.read<uint32_t>();
+  for (uint32_t i = 0; i < count && in.ok(); ++i) {
+    MarkerHead head{i, 0, 0, 0, 0, nullptr, 0};
+    readHeader(in, head.sec, head.nanosec, head.frameId, head.frameIdSize);
+    in.skipString();  // ns
+    head.id = in.read<int32_t>();
+    in.read<int32_t>();  // type
+    head.action = in.read<int32_t>();
+    const double x = in.read<double>(), y = in.read<double>(), z = in.read<double>();
+    in.skip(8, 4);           // the orientation
+    in.skip(8, 3);           // scale
+    in.skip(4, 4);           // color
+    in.skip(4, 2);           // lifetime
+    in.skip(1);              // frame_locked
+    in.skipSequence(24, 8);  // points (geometry_msgs/Point)
+    in.skipSequence(16, 4);  // colors (std_msgs/ColorRGBA)
+    in.skipString();         // texture_resource
+    int32_t sec = 0;
+    uint32_t nanosec = 0;
+    const char* ignored = nullptr;
+    std::size_t ignoredSize = 0;
+    readHeader(in, sec, nanosec, ignored, ignoredSize);  // texture: its header,
+    in.skipString();                                     // format
+    in.skipSequence(1, 1);                               // and data
+    in.skipSequence(8, 4);                               // uv_coordinates (two floats)
+    in.skipString();                                     // text
+    in.skipString();                                     // mesh_resource
+    in.skipString();                                     // mesh_file: filename
+    in.skipSequence(1, 1);                               // and data
+    in.skip(1);                                          // mesh_use_embedded_materials
+    if (!in.ok()) break;
+    const AzureKinectJoint* joint = nullptr;
+    skeleton::Skeleton* frame = out.target(head, joint);
+    if (frame != nullptr) out.set(head, *joint, *frame, x, y, z);
+  }
+  if (!in.ok()) return false;
+  std::vector<BodyFrame> made = out.take();
+  frames.insert(frames.end(), std::make_move_iterator(made.begin()), std::make_move_iterator(made.end()));
+  problems.insert(problems.end(), std::make_move_iterator(found.begin()),
+                  std::make_move_iterator(found.end()));
+  return true;
 }
 
 std::vector<BodyFrame> framesFromSkeleton(const hammer_msgs_msg_dds__Skeleton_& message,
-                                          std::vector<std::string>& problems) {
+                                          std::vector<std::string>& problems, const BodyFilter& wanted) {
   const std::string body = text(message.body_id_);
   const std::string where = "hammer_msgs/Skeleton of body \"" + body + "\"";
   const uint32_t n = message.joint_names_._length;
@@ -196,6 +389,7 @@ std::vector<BodyFrame> framesFromSkeleton(const hammer_msgs_msg_dds__Skeleton_& 
     problems.push_back(where + ": empty body id; message skipped");
     return {};
   }
+  if (wanted && !wanted(body)) return {};
   BodyFrame f;
   f.body = body;
   f.frameId = text(message.header_.frame_id_);
@@ -214,9 +408,8 @@ std::vector<BodyFrame> framesFromSkeleton(const hammer_msgs_msg_dds__Skeleton_& 
     if (!message.tracked_._buffer[i]) continue;
     const auto& p = message.positions_._buffer[i];
     const skeleton::Vector3 position(p.x_, p.y_, p.z_);
-    const std::string problem = positionProblem(position);
-    if (!problem.empty()) {
-      problems.push_back(where + " " + name + ": " + problem + "; joint left untracked");
+    if (!usablePosition(p.x_, p.y_, p.z_)) {
+      problems.push_back(where + " " + name + ": " + positionProblem(position) + "; joint left untracked");
       continue;
     }
     f.frame.set(joint, position);

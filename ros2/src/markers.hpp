@@ -27,7 +27,9 @@
  */
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <string>
@@ -73,20 +75,45 @@ struct BodyFrame {
 };
 
 /**
+ * Which bodies a conversion makes frames of (by the id the message gives,
+ * "3", "bdy_a1"); asked once per body and message, before any of the
+ * body's joints is read. Empty: every body.
+ */
+using BodyFilter = std::function<bool(const std::string& body)>;
+
+/**
  * The bodies of one MarkerArray, in order of first appearance. Markers
  * with an action other than ADD are ignored; a body's time is the stamp of
- * its first marker.
+ * its first marker. A body @p wanted refuses is skipped whole, its
+ * problems unreported (its joints, its stamp).
  * @param problems receives one line per joint or marker that was not used
  */
 std::vector<BodyFrame> framesFromMarkers(const visualization_msgs_msg_dds__MarkerArray_& message,
-                                         std::vector<std::string>& problems);
+                                         std::vector<std::string>& problems,
+                                         const BodyFilter& wanted = BodyFilter());
+
+/**
+ * framesFromMarkers() on the serialized MarkerArray as DDS delivers it:
+ * the CDR encapsulation header, then plain CDR (XCDR1, ROS 2's encoding)
+ * in this machine's byte order. Only each marker's stamp, frame id, id,
+ * action and position are read, in place: the other fields are skipped
+ * over, no string is copied, and a body @p wanted refuses costs no more
+ * than walking its markers. Same frames, same problems.
+ * @return false, with @p frames and @p problems untouched, if @p data is
+ *   in another encoding or does not hold a whole MarkerArray (then
+ *   deserialize it and use framesFromMarkers())
+ */
+bool framesFromMarkersCdr(const unsigned char* data, std::size_t size, std::vector<BodyFrame>& frames,
+                          std::vector<std::string>& problems, const BodyFilter& wanted = BodyFilter());
 
 /**
  * The one body of a hammer_msgs/Skeleton; no frame if the message is
- * unusable as a whole (sequences of different lengths, bad stamp).
+ * unusable as a whole (sequences of different lengths, bad stamp) or its
+ * body is one @p wanted refuses.
  */
 std::vector<BodyFrame> framesFromSkeleton(const hammer_msgs_msg_dds__Skeleton_& message,
-                                          std::vector<std::string>& problems);
+                                          std::vector<std::string>& problems,
+                                          const BodyFilter& wanted = BodyFilter());
 
 /**
  * Body ids of ROS messages (strings) ↔ HAMMER body ids (integers). A

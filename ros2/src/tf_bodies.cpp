@@ -154,12 +154,14 @@ void TfBodies::takeStatic(const tf2_msgs_msg_dds__TFMessage_& message, std::vect
 }
 
 std::vector<BodyFrame> TfBodies::take(const tf2_msgs_msg_dds__TFMessage_& message,
-                                      std::vector<std::string>& problems) {
+                                      std::vector<std::string>& problems, const BodyFilter& wanted) {
   std::vector<std::string> order;
   std::map<std::string, double> times;
   remember(message, problems, &order, &times);
   std::vector<BodyFrame> out;
   for (const std::string& body : order) {
+    // Composing the chains is the cost of a body: none for one not wanted.
+    if (wanted && !wanted(body)) continue;
     BodyFrame f;
     f.body = body;
     f.frameId = "body_" + body;

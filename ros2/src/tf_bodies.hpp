@@ -64,10 +64,12 @@ class TfBodies {
    * Remembers the transforms of @p message and returns one frame per body
    * whose joint frames it carries, in order of first appearance; what
    * could not be used is appended to @p problems (a bad stamp, a
-   * non-finite or far position) and left out.
+   * non-finite or far position) and left out. A body @p wanted refuses
+   * gets no frame (its transforms are still remembered, so that its
+   * chains are whole the moment it is wanted).
    */
-  std::vector<BodyFrame> take(const tf2_msgs_msg_dds__TFMessage_& message,
-                              std::vector<std::string>& problems);
+  std::vector<BodyFrame> take(const tf2_msgs_msg_dds__TFMessage_& message, std::vector<std::string>& problems,
+                              const BodyFilter& wanted = BodyFilter());
 
   /**
    * Remembers the transforms of @p message, from /tf_static (the fixed

@@ -85,6 +85,23 @@ std::string BridgeProcess::log() const {
   return s.str();
 }
 
+double BridgeProcess::cpuSeconds() const {
+  if (pid_ < 0) return 0;
+  std::ifstream in("/proc/" + std::to_string(pid_) + "/stat");
+  std::string stat;
+  std::getline(in, stat);
+  // The command name (field 2) is in parentheses and may hold spaces: count from its end.
+  const std::size_t end = stat.rfind(')');
+  if (end == std::string::npos) return 0;
+  std::istringstream fields(stat.substr(end + 2));
+  std::string field;
+  // Fields 3..13, then utime and stime (14 and 15), in clock ticks.
+  for (int i = 3; i <= 13; ++i) fields >> field;
+  unsigned long long user = 0, system = 0;
+  fields >> user >> system;
+  return static_cast<double>(user + system) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
 unsigned privateDomain(unsigned offset) {
   // Each ctest test gets its own range of 10 domains (HAMMER_ROS2_DOMAIN,
   // set by ros2/CMakeLists.txt), far from ROS 2's default 0; within it the

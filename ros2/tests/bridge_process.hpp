@@ -43,6 +43,11 @@ class BridgeProcess {
   bool exited();
   /** What the process wrote so far. */
   std::string log() const;
+  /**
+   * CPU time the running process has used so far, user and system, all its
+   * threads (/proc/PID/stat); 0 once it has exited.
+   */
+  double cpuSeconds() const;
 
  private:
   pid_t pid_ = -1;

@@ -44,7 +44,8 @@ enum class Topic { Tf, TfStatic };
 
 // @p transforms as one message of @p topic; the frames it gives (none from /tf_static).
 std::vector<ros2::BodyFrame> take(ros2::TfBodies& bodies, std::vector<Transform> transforms,
-                                  std::vector<std::string>& problems, Topic topic = Topic::Tf) {
+                                  std::vector<std::string>& problems, Topic topic = Topic::Tf,
+                                  const ros2::BodyFilter& wanted = ros2::BodyFilter()) {
   std::vector<geometry_msgs_msg_dds__TransformStamped_> w = wire(transforms);
   tf2_msgs_msg_dds__TFMessage_ m;
   m.transforms_ = {static_cast<uint32_t>(w.size()), static_cast<uint32_t>(w.size()), w.data(), false};
@@ -52,7 +53,7 @@ std::vector<ros2::BodyFrame> take(ros2::TfBodies& bodies, std::vector<Transform>
     bodies.takeStatic(m, problems);
     return {};
   }
-  return bodies.take(m, problems);
+  return bodies.take(m, problems, wanted);
 }
 
 // Body "ab"'s root in the camera's frame and its waist.
@@ -112,6 +113,26 @@ TEST(TfBodies, LaterMessagesUseTheFramesAlreadyReceived) {
   EXPECT_EQ(f[1].body, "cd");
   // A position in the body's frame needs the chain up to body_cd, not body_cd's own pose.
   expectAt(f[1].frame, Joint::Head, 0, 0, 0);
+  EXPECT_TRUE(problems.empty());
+}
+
+TEST(TfBodies, ABodyTheFilterRefusesGetsNoFrameButItsChainsAreKept) {
+  ros2::TfBodies bodies;
+  std::vector<std::string> problems;
+  const ros2::BodyFilter notAb = [](const std::string& body) { return body != "ab"; };
+  // Another member's body: no frame, but its transforms are remembered ...
+  auto f = take(bodies,
+                {{"waist_ab", "body_ab", {0, 0, 0}, {0, 0, 0, 1}},
+                 {"torso_ab", "waist_ab", {0, 0, 1}, {0, 0, 0, 1}},
+                 {"head_cd", "body_cd", {0, 0, 0}, {0, 0, 0, 1}}},
+                problems, Topic::Tf, notAb);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0].body, "cd");
+  // ... so that when it is wanted (it moved here), its first frame has the whole chain.
+  f = take(bodies, {{"head_ab", "torso_ab", {0, 0, 0.3}, {0, 0, 0, 1}}}, problems);
+  ASSERT_EQ(f.size(), 1u);
+  expectAt(f[0].frame, Joint::ShoulderCenter, 0, 1, 0);
+  expectAt(f[0].frame, Joint::Head, 0, 1.3, 0);
   EXPECT_TRUE(problems.empty());
 }
 
