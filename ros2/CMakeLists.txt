@@ -133,12 +133,17 @@ install(TARGETS hammer-ros2 RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # once the prefix is on AMENT_PREFIX_PATH (hammer_ros2/CMakeLists.txt builds
 # the same from colcon).
 install(TARGETS hammer-ros2 RUNTIME DESTINATION lib/hammer_ros2 COMPONENT hammer_ros2)
-install(FILES hammer_ros2/package.xml DESTINATION share/hammer_ros2 COMPONENT hammer_ros2)
 install(FILES hammer_ros2/launch/hammer.launch.py DESTINATION share/hammer_ros2/launch COMPONENT hammer_ros2)
 install(FILES hammer_ros2/config/hammer.yaml DESTINATION share/hammer_ros2/config COMPONENT hammer_ros2)
-file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/ament_index_hammer_ros2 "")
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ament_index_hammer_ros2 RENAME hammer_ros2
-  DESTINATION share/ament_index/resource_index/packages COMPONENT hammer_ros2)
+# Under colcon, ament_package() installs the package.xml and registers the
+# package in the ament index itself (HAMMER_ROS2_AMENT_PACKAGE, set by
+# hammer_ros2/CMakeLists.txt); HAMMER's own build does both here.
+if(NOT HAMMER_ROS2_AMENT_PACKAGE)
+  install(FILES hammer_ros2/package.xml DESTINATION share/hammer_ros2 COMPONENT hammer_ros2)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/ament_index_hammer_ros2 "")
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ament_index_hammer_ros2 RENAME hammer_ros2
+    DESTINATION share/ament_index/resource_index/packages COMPONENT hammer_ros2)
+endif()
 
 # ----------------------------------------------------------------------- tests
 # The bridge is tested against an independent DDS implementation: a peer on

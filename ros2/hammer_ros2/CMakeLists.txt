@@ -15,6 +15,8 @@ project(hammer_ros2 LANGUAGES C CXX)
 find_package(ament_cmake REQUIRED)
 
 set(HAMMER_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../.." CACHE PATH "The HAMMER source tree")
+# ament_package() below installs package.xml and the ament index entry.
+set(HAMMER_ROS2_AMENT_PACKAGE ON)
 set(HAMMER_BUILD_TOOLS ON CACHE BOOL "" FORCE)
 set(HAMMER_BUILD_LIVE ON CACHE BOOL "" FORCE)
 set(HAMMER_WITH_ROS2 ON CACHE BOOL "" FORCE)
