@@ -42,7 +42,11 @@ run_format() {
 
 # The folders of C++ that clang-tidy reads: by default those a whole run
 # has found clean (src, examples, fuzz); "all" for every folder of C++
-# (src tools examples tests benchmarks fuzz python ros2).
+# (src tools examples tests benchmarks fuzz python ros2). CI reads the
+# default: clang-tidy takes 2-8 s of CPU per source in src and tools and
+# 6-10 s in tests (measured per file on the 2-core development machine), so
+# the 135 sources of the other folders would add several minutes that the
+# CI budget does not have; run "all" before a release.
 # Headers have no compile command: include/hammer/ and the folders' own
 # headers are read through the sources that include them.
 tidy_all="src tools examples tests benchmarks fuzz python ros2"

@@ -184,7 +184,9 @@ void readNodes(const std::string& file, const YAML::Node& map, const std::string
       if (path.empty()) throw UsageError(at(file, entry.first) + ": ros__parameters outside a node name");
       if (nodeMatches(path, fullName)) readParameters(file, entry.second, "", out);
     } else {
-      const std::string sub = path.empty() ? key : path + "/" + key;
+      std::string sub = path;  // appended to, not concatenated: this runs once per map entry
+      if (!sub.empty()) sub += '/';
+      sub += key;
       if (!entry.second.IsMap()) {
         throw UsageError(at(file, entry.first) + ": '" + key +
                          "' is not a node name followed by ros__parameters (ROS 2 parameter file)");
