@@ -120,7 +120,7 @@ BENCHMARK(BM_DecisionLatency)
 const std::string& fourPersonRecording() {
   static const std::string path = [] {
     const char* tmp = std::getenv("TMPDIR");
-    const std::string p =
+    std::string p =
         std::string(tmp != nullptr ? tmp : "/tmp") + "/bench_live_" + std::to_string(::getpid()) + ".csv";
     std::ofstream out(p);
     skeleton::CsvSkeletonWriter writer(out, skeleton::allJoints(), {},
@@ -261,7 +261,7 @@ void registerPerson(Core& core, std::size_t k) {
   options.confidence = [](const std::string&, const State&, const State&) { return 0.0; };
   core.registerPair(SimpleInverseModel::make(prefix + "dance", StringVector(), pairs,
                                              [empty](const State::KPtr&, const State::KPtr&,
-                                                     const ConfidenceMap&) { return empty; }),
+                                                     const ConfidenceMap&) { return Signals::KPtr(empty); }),
                     SimpleForwardModel::make(prefix + "dance_forward",
                                              [](const Signals::KPtr&) { return State::KPtr(State::make()); }),
                     options);

@@ -20,7 +20,7 @@ namespace {
 
 typedef std::vector<Figure> Figures;
 
-Figure F(Pose l, Pose r) { return Figure{l, r}; }
+Figure fig(Pose l, Pose r) { return Figure{l, r}; }
 
 const Pose R = Pose::Resting, E = Pose::Extended, C = Pose::Crossed, H = Pose::ToHead, P = Pose::ToHip;
 
@@ -61,7 +61,7 @@ TEST(Vocabulary, NamesAreStable) {
   EXPECT_FALSE(tryParsePose("Resting", p));
   EXPECT_EQ(p, Pose::Crossed);
   EXPECT_THROW(parsePose("wave"), UsageError);
-  EXPECT_EQ(toString(F(R, E)), "(resting, extended)");
+  EXPECT_EQ(toString(fig(R, E)), "(resting, extended)");
 }
 
 TEST(Fsm, AcceptsTheChoreography) {
@@ -85,20 +85,20 @@ TEST(Fsm, StateFollowsTheFigures) {
 TEST(Fsm, CountsEveryPerformanceOnce) {
   EXPECT_EQ(completions(concat({dance(2), dance(3), dance(2)})), 3u);
   // Staying on the hips does not count again.
-  EXPECT_EQ(completions(concat({dance(2), Figures(10, F(P, P))})), 1u);
+  EXPECT_EQ(completions(concat({dance(2), Figures(10, fig(P, P))})), 1u);
 }
 
 TEST(Fsm, MayStartWithTheFirstMove) {
   Figures f = dance(2);
   f.erase(f.begin(), f.begin() + 2);  // no (resting, resting)
-  EXPECT_EQ(completions(concat({Figures(3, F(C, H)), f})), 1u);
+  EXPECT_EQ(completions(concat({Figures(3, fig(C, H)), f})), 1u);
 }
 
 TEST(Fsm, RejectsPartialDances) {
   for (std::size_t stop = 1; stop < 9; ++stop) {
     Figures partial;
     for (std::size_t i = 0; i < stop; ++i) partial.insert(partial.end(), 2, choreography()[i]);
-    partial.insert(partial.end(), 4, F(R, R));
+    partial.insert(partial.end(), 4, fig(R, R));
     EXPECT_EQ(completions(partial), 0u) << "stopped before figure " << stop;
     // A partial dance followed by a complete one counts one.
     EXPECT_EQ(completions(concat({partial, dance(2)})), 1u) << "stopped before figure " << stop;
@@ -131,25 +131,25 @@ TEST(Fsm, RejectsTheReversedDanceAndTheLeftArmFirst) {
   EXPECT_EQ(completions(reversed), 0u);
   // Mirror image: the left arm leads.
   Figures mirrored;
-  for (const Figure& s : choreography()) mirrored.insert(mirrored.end(), 2, F(s.right, s.left));
+  for (const Figure& s : choreography()) mirrored.insert(mirrored.end(), 2, fig(s.right, s.left));
   EXPECT_EQ(completions(mirrored), 0u);
 }
 
 TEST(Fsm, ToleratesOneStrayDecisionByDefault) {
   Figures f = dance(2);
-  f.insert(f.begin() + 7, F(R, E));   // the right arm briefly seen extended in figure 3
-  f.insert(f.begin() + 12, F(C, R));  // one misrecognised interval
+  f.insert(f.begin() + 7, fig(R, E));   // the right arm briefly seen extended in figure 3
+  f.insert(f.begin() + 12, fig(C, R));  // one misrecognised interval
   EXPECT_EQ(completions(f), 1u);
   FsmOptions strict;
   strict.tolerance = 0;
   EXPECT_EQ(completions(f, strict), 0u);
   Figures g = dance(2);
-  g.insert(g.begin() + 12, F(C, R));
+  g.insert(g.begin() + 12, fig(C, R));
   EXPECT_EQ(completions(g), 1u);
   EXPECT_EQ(completions(g, strict), 0u);
   // Two stray decisions in a row exceed the default tolerance.
   Figures h = dance(2);
-  h.insert(h.begin() + 12, 2, F(C, R));
+  h.insert(h.begin() + 12, 2, fig(C, R));
   EXPECT_EQ(completions(h), 0u);
   FsmOptions lenient;
   lenient.tolerance = 2;
@@ -161,7 +161,7 @@ TEST(Fsm, ResetForgetsProgress) {
   for (std::size_t i = 0; i < 8; ++i) fsm.feed(choreography()[i]);
   fsm.reset();
   EXPECT_EQ(fsm.state(), -1);
-  EXPECT_FALSE(fsm.feed(F(P, P)));
+  EXPECT_FALSE(fsm.feed(fig(P, P)));
   EXPECT_EQ(fsm.completed(), 0u);
 }
 
@@ -246,7 +246,7 @@ TEST(IntervalRule, DecidesTheMostConfidentPairOfEachArm) {
   interval.firstFrame = 10;
   interval.lastFrame = 12;
   const IntervalDecision d = decideInterval(interval, c);
-  EXPECT_EQ(d.figure, F(E, H));
+  EXPECT_EQ(d.figure, fig(E, H));
   EXPECT_DOUBLE_EQ(d.leftConfidence, 1.0);  // 3 over 3 frames
   EXPECT_DOUBLE_EQ(d.rightConfidence, 0.5);
   EXPECT_EQ(d.firstFrame, 10u);
@@ -316,7 +316,7 @@ TEST_P(DanceModelThreads, ReportsEachCompletePerformanceThroughTheHierarchy) {
   // last frame and resets the pose pairs itself; the test only reads.
   const Figures full = dance(2);
   const Figures partial(full.begin(), full.begin() + 10);
-  const Figures script = concat({full, Figures(2, F(R, R)), partial, full});
+  const Figures script = concat({full, Figures(2, fig(R, R)), partial, full});
   std::size_t frame = 0;
   for (const Figure& f : script) {
     for (int k = 0; k < 5; ++k) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <vector>
 
@@ -21,6 +22,17 @@ using namespace HAMMER;
 using namespace HAMMER::macarena;
 using namespace HAMMER::macarena::nao;
 using skeleton::Vector3;
+
+namespace {
+
+// A double's bits as an integer: compared bit for bit, NaNs and signed zeros included.
+std::uint64_t bits(double v) {
+  std::uint64_t b = 0;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
+}  // namespace
 
 namespace {
 
@@ -286,7 +298,7 @@ TEST(NaoModels, ThePoseFamilyGivesThePairsConfidencesBitForBit) {
       family->confidences(a);
       ASSERT_EQ(a.size(), b.size());
       for (std::size_t m = 0; m < a.size(); ++m)
-        EXPECT_EQ(std::memcmp(&a[m], &b[m], sizeof(double)), 0)
+        EXPECT_EQ(bits(a[m]), bits(b[m]))
             << pairs->pairs()[m] << " at step " << t << ": " << a[m] << " vs " << b[m] << ", " << threads
             << " threads";
     }
