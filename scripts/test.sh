@@ -61,19 +61,39 @@ if has_stage eval; then
   data="${HAMMER_DATA_DIR:-$root/../shared/data}"
   if [ -d "$data" ]; then
     echo "== evaluation on the development recordings"
+    # Two chains of single-threaded work run in the background while the
+    # cross-validation over both MSRC-12 folders runs on every core: they fill
+    # the cores its last folds leave idle, and no figure depends on the
+    # threads (docs/evaluation.md, "In CI"). Each chain's report goes to a
+    # log printed when it is done.
+    # PRECOG: its cross-validation, learning, and the model file loaded back.
+    (
+      "$build/hammer-eval" "$data/precog2016" --cross-validate subject --threads 1 \
+        --json "$build/eval-cv-precog2016.json"
+      "$build/hammer-train" "$data/precog2016" -o "$build/models-precog2016.txt"
+      "$build/hammer-eval" "$data/precog2016" --models "$build/models-precog2016.txt" \
+        --json "$build/eval-precog2016.json"
+    ) >"$build/eval-precog2016.log" 2>&1 &
+    precog=$!
+    # MSRC-12: learning from demonstrations, and the learned pairs loaded back by hammer-eval.
+    (
+      "$build/hammer-train" "$data/msrc12" "$data/msrc12-extra" -o "$build/models-msrc12.txt"
+      "$build/hammer-eval" "$data/msrc12" "$data/msrc12-extra" --models "$build/models-msrc12.txt" \
+        --json "$build/eval-msrc12.json" --svg "$build/eval-msrc12.svg"
+    ) >"$build/eval-msrc12.log" 2>&1 &
+    msrc=$!
     # The development figures: leave-one-subject-out over both MSRC-12 folders
-    # (the 12-gesture task and the 6 arm gestures with distractors; docs/evaluation.md).
+    # (the 12-gesture task and the 6 arm gestures with distractors).
+    status=0
     "$build/hammer-eval" "$data/msrc12" "$data/msrc12-extra" --cross-validate subject --threads "$jobs" \
-      --json "$build/eval-cv-msrc12.json"
-    "$build/hammer-eval" "$data/precog2016" --cross-validate subject --threads "$jobs" \
-      --json "$build/eval-cv-precog2016.json"
-    # Learning from demonstrations, and the learned pairs loaded back by hammer-eval.
-    "$build/hammer-train" "$data/msrc12" "$data/msrc12-extra" -o "$build/models-msrc12.txt"
-    "$build/hammer-train" "$data/precog2016" -o "$build/models-precog2016.txt"
-    "$build/hammer-eval" "$data/msrc12" "$data/msrc12-extra" --models "$build/models-msrc12.txt" \
-      --json "$build/eval-msrc12.json" --svg "$build/eval-msrc12.svg"
-    "$build/hammer-eval" "$data/precog2016" --models "$build/models-precog2016.txt" \
-      --json "$build/eval-precog2016.json"
+      --json "$build/eval-cv-msrc12.json" || status=$?
+    wait "$precog" || status=$?
+    wait "$msrc" || status=$?
+    cat "$build/eval-precog2016.log" "$build/eval-msrc12.log"
+    if [ "$status" -ne 0 ]; then
+      echo "== evaluation failed (exit status $status)"
+      exit "$status"
+    fi
   else
     echo "== evaluation skipped: no recordings at $data"
   fi

@@ -122,14 +122,16 @@ void addBoostRows(const learned::Demonstration& demo, const std::vector<std::vec
 // The training rows of one kind, in groups of subjects.
 struct DetectorRows {
   learned::DetectorKind kind;
+  std::size_t dims;
   std::vector<BoostData> boosted;
   std::vector<learned::DetectorStats> linear;
 
-  DetectorRows(learned::DetectorKind k, std::size_t groups, std::size_t classes, std::size_t dims) : kind(k) {
+  DetectorRows(learned::DetectorKind k, std::size_t groups, std::size_t classes, std::size_t d)
+      : kind(k), dims(d) {
     if (k == learned::DetectorKind::Boosted)
-      boosted.assign(groups, BoostData(dims));
+      boosted.assign(groups, BoostData(d));
     else
-      linear.assign(groups, learned::DetectorStats(classes, dims));
+      linear.assign(groups, learned::DetectorStats(classes, d));
   }
   void add(std::size_t group, const Replay& r, const std::vector<std::vector<double>>& inputs,
            const learned::ModelSet& models) {
@@ -139,7 +141,7 @@ struct DetectorRows {
       addDetectorStats(*r.recording->demo, inputs, models, linear[group], &r.trace);
   }
   // The detector fitted on every group but @p left (every group if @p left is out of range).
-  learned::Detector fitWithout(std::size_t left, std::size_t classes, std::size_t dims) const {
+  learned::Detector fitWithout(std::size_t left, std::size_t classes) const {
     if (kind == learned::DetectorKind::Boosted) {
       BoostData rows(dims);
       for (std::size_t g = 0; g < boosted.size(); ++g) {
@@ -227,18 +229,23 @@ void chooseDetector(const std::vector<std::vector<Replay>>& replays,
   const std::vector<double> levels = detectorLevels();
   DetectorChoice chosen;
   bool first = true;
-  learned::Detector fitted;
+  // The rows of both kinds are kept until both are scored: only the kind
+  // kept is fitted on every training subject (a boosted fit is the
+  // costliest step of the choice).
+  std::vector<DetectorRows> kept;
+  kept.reserve(2);
   // Boosted first: ties go to it.
   for (learned::DetectorKind kind : {learned::DetectorKind::Boosted, learned::DetectorKind::Linear}) {
     const std::size_t dims = learned::DetectorInput::sizeFor(models.front().features.size(), classes, kind);
-    DetectorRows rows(kind, groups, classes, dims);
+    kept.emplace_back(kind, groups, classes, dims);
+    DetectorRows& rows = kept.back();
     for (std::size_t f = 0; f < replays.size(); ++f) {
       for (const Replay& r : replays[f])
         rows.add(f % groups, r, detectorInputs(*r.recording->demo, r.trace, models[f], kind), models[f]);
     }
     std::vector<Evaluation> scored(levels.size(), Evaluation(gestures));
     for (std::size_t g = 0; g < groups; ++g) {
-      learned::Detector d = rows.fitWithout(g, classes, dims);
+      learned::Detector d = rows.fitWithout(g, classes);
       for (std::size_t f = g; f < replays.size(); f += groups) {
         for (const Replay& r : replays[f]) {
           const std::vector<std::vector<double>> p =
@@ -252,18 +259,17 @@ void chooseDetector(const std::vector<std::vector<Replay>>& replays,
         }
       }
     }
-    bool better = false;
     for (double b : detectorBudgets()) {
       const DetectorChoice c = chooseLevels(scored, gestures, probabilistic, kind, b);
       if (first || c.f1 > chosen.f1 + 1e-12) {
         chosen = c;
-        better = true;
         first = false;
       }
     }
-    if (better) fitted = rows.fitWithout(groups, classes, dims);
   }
-  detector = fitted;
+  for (const DetectorRows& rows : kept) {
+    if (rows.kind == chosen.kind) detector = rows.fitWithout(groups, classes);
+  }
   const learned::ModelSet& shape = models.front();
   for (std::size_t i = 0; i < gestures.size(); ++i) {
     for (std::size_t k = 0; k < shape.gestures.size(); ++k) {
