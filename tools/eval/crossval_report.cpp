@@ -61,8 +61,11 @@ std::string interval(const Interval& i, int decimals) {
 }
 
 constexpr int kRecognisers = 4;
-const char* const kModes[] = {"baseline (hand-built, additive)", "learned, additive",
-                              "learned, probabilistic", "learned + detector"};
+// The hand-built pairs were tuned by hand on MSRC-12 subjects p05, p11 and
+// p28 and on every PRECOG person (evaluation.md): their figures are partly
+// in-sample, and the label says so wherever they are printed.
+const char* const kModes[] = {"hand-built (partly in-sample)", "learned, additive", "learned, probabilistic",
+                              "learned + detector"};
 const Scores SubjectResult::*const kSubjectScores[] = {&SubjectResult::baseline, &SubjectResult::additive,
                                                        &SubjectResult::probabilistic,
                                                        &SubjectResult::detector};
