@@ -5,7 +5,8 @@
 // exactly the detections that hammer-eval --models counts for the same
 // recording and file (its code: train::runLearned and train::learnedEvents on
 // learned::loadDemonstration), in both confidence modes, with the Macarena
-// recogniser running beside them or not.
+// recogniser running beside them or not; and its anticipation events are
+// the announcements hammer-eval's anticipation figures count.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -20,6 +21,8 @@
 #include <vector>
 
 #include <hammer/learned/model_file.hpp>
+#include <hammer/learned/posterior.hpp>
+#include <hammer/learned/recogniser.hpp>
 #include <hammer/learned/training.hpp>
 
 #include <hammer/train/learned_eval.hpp>
@@ -81,6 +84,7 @@ std::ostream& operator<<(std::ostream& out, const Detection& d) { return out << 
 
 struct LiveRun {
   std::vector<Detection> gestures;
+  std::vector<Detection> anticipations;
   std::size_t decisions = 0;
   std::size_t macarenas = 0;
   std::string text;
@@ -96,6 +100,11 @@ LiveRun runLive(const std::string& recording, const std::string& models, const s
   std::istringstream lines(slurp(out));
   for (std::string line; std::getline(lines, line);) {
     if (field(line, "kind") == "decision") ++r.decisions;
+    if (field(line, "kind") == "anticipation") {
+      EXPECT_NE(field(line, "lead_s"), "") << line;
+      r.anticipations.push_back({field(line, "time"), field(line, "label")});
+      continue;
+    }
     if (field(line, "kind") != "detection") continue;
     if (field(line, "label") == "macarena") {
       ++r.macarenas;
@@ -132,6 +141,31 @@ std::vector<Detection> evalRun(const std::string& recording, const learned::Mode
     char time[64];
     std::snprintf(time, sizeof time, "%.6f", e.time);
     out.push_back({time, name});
+  }
+  return out;
+}
+
+// What hammer-eval's anticipation figures count on @p recording
+// (train::anticipation): the AnticipationTrigger at its default level on
+// the probabilistic posterior of the file's decision parameters.
+std::vector<Detection> offlineAnticipations(const std::string& recording, const learned::ModelSet& models) {
+  learned::TrainOptions options;
+  options.features = models.features;
+  options.velocityFrames = models.velocityFrames;
+  learned::CsvLabels labels;
+  const learned::Demonstration demo = learned::loadDemonstration(recording, options, labels);
+  const train::LearnedTrace trace = train::runLearned(demo, models);
+  std::vector<std::vector<double>> scores;
+  train::learnedScores(trace, train::LearnedMode::Probabilistic,
+                       train::decisionOf(models, train::LearnedMode::Probabilistic), scores);
+  learned::AnticipationTrigger trigger(learned::triggerPhases(models), learned::templateDurations(models));
+  std::vector<Detection> out;
+  for (std::size_t f = 0; f < scores.size(); ++f) {
+    const int pair = trigger.update(scores[f], trace.progress[f]);
+    if (pair <= 0) continue;
+    char time[64];
+    std::snprintf(time, sizeof time, "%.6f", trace.times[f]);
+    out.push_back({time, models.gestures[std::size_t(pair) - 1].name});
   }
   return out;
 }
@@ -204,6 +238,19 @@ TEST_F(LiveGestures, WithoutADetectorTheProbabilisticTriggerDecidesAlone) {
     EXPECT_EQ(run.gestures, evalRun(recording, models, train::LearnedMode::Probabilistic));
     total += run.gestures.size();
   }
+  EXPECT_GT(total, 15u);
+}
+
+TEST_F(LiveGestures, AnticipationEventsAreTheAnnouncementsHammerEvalMeasures) {
+  const learned::ModelSet models = learned::readModelSet(models_);
+  std::size_t total = 0;
+  for (const std::string& recording : recordingsOf("p06")) {
+    SCOPED_TRACE(recording);
+    const LiveRun run = runLive(recording, models_, "--absence 100000 --no-macarena");
+    EXPECT_EQ(run.anticipations, offlineAnticipations(recording, models));
+    total += run.anticipations.size();
+  }
+  // The comparison is not between two empty lists.
   EXPECT_GT(total, 15u);
 }
 
