@@ -75,9 +75,9 @@ if has_stage eval; then
     timed eval
     echo "== evaluation on the development recordings"
     # Two chains of single-threaded work run in the background while the
-    # cross-validation over both MSRC-12 folders runs on every core: they fill
-    # the cores its last folds leave idle, and no figure depends on the
-    # threads (docs/evaluation.md, "In CI"). Each chain's report goes to a
+    # cross-validation over both MSRC-12 folders runs on every core, instead
+    # of one after another once it is done; no figure depends on the threads
+    # (docs/evaluation.md, "In CI"). Each chain's report goes to a
     # log printed when it is done.
     # PRECOG: its cross-validation, learning, and the model file loaded back.
     (
