@@ -5,6 +5,10 @@
 //
 //   plain     hammer-live without --foxglove; Chromium showing about:blank
 //   idle      hammer-live --foxglove, nobody watching; Chromium on about:blank
+//   floor     hammer-live without --foxglove; Chromium showing a page of one
+//             canvas of the plot's size (420 x 300) on which one line is
+//             drawn five times a second, the page's drawing rate: what this
+//             browser costs to show any canvas that changes at that rate
 //   watched   hammer-live --foxglove, watched by the page in Chromium and
 //             by a Foxglove client (@foxglove/ws-protocol) subscribed to
 //             every channel
@@ -14,7 +18,9 @@
 // is that of all its processes. The server's cost is hammer-live's watched
 // minus plain; the page's, Chromium's watched minus plain (what a browser
 // costs showing nothing is not the page's). The live view's cost is their
-// sum; the target ≤ 10 % of one core (docs/live.md, "Watching live").
+// sum; the target ≤ 10 % of one core (docs/live.md, "Watching live"). The
+// floor's Chromium minus plain is the part of the page's cost that no page
+// drawing at that rate can avoid in this browser.
 //
 // usage: node watch_cpu.js HAMMER_LIVE RECORDING [SECONDS] [CHROMIUM]
 // (NODE_PATH: the node_modules of tests/watch/package.json)
@@ -81,6 +87,14 @@ function descends(pid, ancestor) {
   return false;
 }
 
+// One opaque canvas, one short line drawn on it in an animation frame five times a second.
+const FLOOR_PAGE = "data:text/html," + encodeURIComponent("<!DOCTYPE html><canvas width=420 height=300></canvas><script>" +
+  "const c = document.querySelector('canvas'), g = c.getContext('2d', {alpha: false}); let n = 0;" +
+  "g.fillStyle = '#fbfcfd'; g.fillRect(0, 0, 420, 300);" +
+  "setInterval(() => requestAnimationFrame(() => { g.fillStyle = '#fbfcfd'; g.fillRect(0, 0, 420, 300);" +
+  " g.strokeStyle = '#1f77b4'; g.beginPath(); g.moveTo(0, n % 300); g.lineTo(420, 300 - n++ % 300); g.stroke(); })), 200);" +
+  "</script>");
+
 const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
 
 function printed(child, pattern) {
@@ -128,7 +142,7 @@ async function run(kind) {
     page = await openPage("http://" + address + "/");
     foxglove = watchWithFoxglove(address);
   } else {
-    page = await openPage("about:blank");
+    page = await openPage(kind === "floor" ? FLOOR_PAGE : "about:blank");
   }
   await sleep(3000);  // the browser started, the page loaded and subscribed
   // Written at once; hammer-live paces it. The first second is warm-up.
@@ -162,7 +176,7 @@ async function main() {
   console.log("watch_cpu: " + BODIES + " bodies x 30 Hz (" + (BODIES * 30) + " frames/s), " + SECONDS +
     " s measured per run, " + rows + " rows written");
   const results = {};
-  for (const kind of ["plain", "idle", "watched"]) {
+  for (const kind of ["plain", "idle", "floor", "watched"]) {
     results[kind] = await run(kind);
     const r = results[kind];
     console.log("  " + kind.padEnd(8) + " hammer-live " + r.live.toFixed(2) + " % of a core, Chromium " +
@@ -172,7 +186,8 @@ async function main() {
   const page = results.watched.page - results.plain.page;
   const total = server + page;
   console.log("live view: server " + server.toFixed(2) + " % + page " + page.toFixed(2) + " % = " +
-    total.toFixed(2) + " % of a core (target <= 10 %): " + (total <= 10 ? "PASS" : "FAIL"));
+    total.toFixed(2) + " % of a core (target <= 10 %): " + (total <= 10 ? "PASS" : "FAIL") +
+    "; a canvas at the page's rate costs this browser " + (results.floor.page - results.plain.page).toFixed(2) + " %");
   process.exit(total <= 10 ? 0 : 1);
 }
 

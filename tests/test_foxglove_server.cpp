@@ -25,6 +25,7 @@
 #include <hammer/errors.hpp>
 
 #include "foxglove_server.hpp"
+#include "support/foxglove_client.hpp"
 
 namespace {
 
@@ -47,62 +48,8 @@ tools::FoxgloveChannel channel(const std::string& topic) {
   return {topic, "test.Schema", R"({"type":"object"})"};
 }
 
-// A client of the protocol: one WebSocket, read synchronously.
-class Client {
- public:
-  explicit Client(unsigned short port, const char* subprotocol = tools::FoxgloveServer::kSubprotocol)
-      : ws_(io_) {
-    tcp::resolver resolver(io_);
-    asio::connect(ws_.next_layer(), resolver.resolve("127.0.0.1", std::to_string(port)));
-    if (subprotocol != nullptr) {
-      ws_.set_option(websocket::stream_base::decorator([subprotocol](websocket::request_type& request) {
-        request.set(http::field::sec_websocket_protocol, subprotocol);
-      }));
-    }
-    ws_.handshake(response_, "127.0.0.1", "/", error_);
-  }
-
-  const beast::error_code& handshakeError() const { return error_; }
-  const websocket::response_type& response() const { return response_; }
-
-  // The next message: text (JSON) or binary.
-  std::string read(bool& text) {
-    beast::flat_buffer buffer;
-    ws_.read(buffer);
-    text = ws_.got_text();
-    return beast::buffers_to_string(buffer.data());
-  }
-  json readJson() {
-    bool text = false;
-    const std::string m = read(text);
-    EXPECT_TRUE(text) << "expected a text message, got " << m.size() << " binary bytes";
-    return json::parse(m);
-  }
-  void send(const std::string& text) {
-    ws_.text(true);
-    ws_.write(asio::buffer(text));
-  }
-  void sendBinary(const std::string& bytes) {
-    ws_.binary(true);
-    ws_.write(asio::buffer(bytes));
-  }
-  void subscribe(std::uint32_t id, std::uint32_t channel) {
-    send(json{{"op", "subscribe"}, {"subscriptions", {{{"id", id}, {"channelId", channel}}}}}.dump());
-  }
-  // The server answers requests in order: a subscription to a channel that
-  // does not exist answers after everything sent before it was processed.
-  json barrier() {
-    subscribe(4000000000u, 4000000000u);
-    return readJson();
-  }
-  tcp::socket& socket() { return ws_.next_layer(); }
-
- private:
-  asio::io_context io_;
-  websocket::stream<tcp::socket> ws_;
-  websocket::response_type response_;
-  beast::error_code error_;
-};
+using Client = HAMMER::testing::FoxgloveClient;
+using HAMMER::testing::littleEndian;
 
 // The hello of a new client: serverInfo, then advertise.
 json hello(Client& client) {
@@ -111,13 +58,6 @@ json hello(Client& client) {
   EXPECT_EQ(info["name"], "test server");
   EXPECT_TRUE(info["capabilities"].is_array());
   return client.readJson();
-}
-
-std::uint64_t littleEndian(const std::string& bytes, std::size_t at, int size) {
-  std::uint64_t v = 0;
-  for (int i = size - 1; i >= 0; --i)
-    v = (v << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(i)]);
-  return v;
 }
 
 TEST(FoxgloveServer, HandshakeNeedsTheSubprotocolAndNamesIt) {

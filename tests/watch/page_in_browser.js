@@ -5,7 +5,7 @@
 // the stream is written into hammer-live's stdin; the test then reads, over
 // the DevTools protocol, what the page has drawn into its DOM: a skeleton
 // drawn on a body's canvas (its joints, and inked pixels), a plot with
-// points, a decision and a Macarena detection in the list of events. It
+// points (and its first line's pixels on the plot's canvas), a decision and a Macarena detection in the list of events. It
 // teaches body 0 from the page (the teach button, "wave" typed into its
 // prompt, then Done: the run's teacher must have taken both commands), and
 // keeps a screenshot of the page live
@@ -149,10 +149,18 @@ async function main() {
     "Number(document.querySelector('article.body[data-body=\"1\"]').dataset.drawn) > 0", "body 1 drawn");
   assert.ok(bothBodies);
   // The canvas really holds the drawing: pixels of body 0's colour on its skeleton canvas.
+  // (The canvas is opaque: a pixel is inked when it is near that colour, #1f78b5.)
   const inked = await page.evaluate("(() => { const c = document.querySelector('article.body[data-body=\"0\"] " +
     "canvas.skeleton'); const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data; let n = 0;" +
-    " for (let i = 0; i < d.length; i += 4) if (d[i + 3] > 0) ++n; return n; })()");
+    " for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - 0x1f) + Math.abs(d[i + 1] - 0x78) +" +
+    " Math.abs(d[i + 2] - 0xb5) < 30) ++n; return n; })()");
   assert.ok(inked > 200, "the skeleton canvas is drawn on (" + inked + " pixels)");
+  // The plot's lines are on its canvas: pixels of the first pair's colour (#1f77b4).
+  const plotted = await page.evaluate("(() => { const c = document.querySelector('article.body[data-body=\"0\"] " +
+    "canvas.plot'); const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data; let n = 0;" +
+    " for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - 0x1f) + Math.abs(d[i + 1] - 0x77) +" +
+    " Math.abs(d[i + 2] - 0xb4) < 30) ++n; return n; })()");
+  assert.ok(plotted > 50, "the plot canvas has its first line (" + plotted + " pixels)");
 
   // Teaching body 0 from the page: the prompt is answered "wave"; the run's
   // teacher replies, and the page offers Done, which ends the demonstration.

@@ -4,6 +4,21 @@
 // body, the skeleton, the pairs' scores over the last seconds and a teach
 // button (POST /control); beside them the last events.
 //
+// What it costs a browser is most of what the live view costs (docs/live.md,
+// "What it costs"), so it draws as little as it can:
+// - nothing happens between messages: a message marks what it changed, and
+//   one animation frame, at most RENDER_HZ times a second, draws it all
+//   (skeletons, plots, the event list, the data attributes), so that the
+//   browser composites one frame per snapshot rather than one per message;
+// - a plot is drawn incrementally: its bitmap is scrolled left by the time
+//   gone by and only the new column is drawn; the whole plot is redrawn
+//   only when its scale, its pairs or its clock change;
+// - the event list is rebuilt once per frame from the events of that
+//   frame, never per message;
+// - the canvases are opaque, their size in CSS pixels, no shadows or
+//   transparency; the panels are layout-contained, so a change inside one
+//   lays out and paints that panel alone.
+//
 // What it has drawn is also written into data attributes (the page's
 // <body data-frames data-events data-state>, each body's <article
 // data-body data-drawn data-points>), so that a test can read them.
@@ -15,21 +30,27 @@
   const BODY_COLOURS = ["#1f78b5", "#d62629", "#2ba12b", "#9466bd", "#ff800d", "#17bfcf"];
   const PAIR_COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
     "#7f7f7f", "#bcbd22", "#17becf", "#393b79", "#637939", "#8c6d31", "#843c39", "#7b4173"];
+  const BACKGROUND = "#fbfcfd";
   const PLOT_SECONDS = 10;
-  const DRAW_HZ = 15;  // skeletons
-  const PLOT_HZ = 5;   // plots
+  // At most this many frames drawn a second. The server sends ten snapshots
+  // a second (watch.hpp, kViewPeriod); five drawn frames move a skeleton
+  // smoothly enough for a person following a gesture (a Macarena pose lasts
+  // 0.5 s, a thrown ball about 1 s) and scroll a 10 s plot by 8 pixels at a
+  // time; every snapshot still reaches the plots, which keep ten points a
+  // second.
+  const RENDER_HZ = 5;
   const MAX_EVENTS = 40;
 
   const topics = new Map();         // subscription id -> topic
   const subscribedChannels = new Map();  // channel id -> subscription id
   const bodies = new Map();         // body id -> view
-  const dirty = new Set();
-  let nextSubscription = 1;
+  const dirty = new Set();          // views changed since the last frame
+  let newEvents = [];               // events since the last frame, oldest first
   let frames = 0;
   let events = 0;
-  let drawing = false;
-  let lastDraw = -1e9;
-  let lastPlot = -1e9;
+  let nextSubscription = 1;
+  let renderQueued = false;
+  let lastRender = -1e9;
   const decoder = new TextDecoder();
 
   function colourOf(body) {
@@ -53,18 +74,26 @@
     node.dataset.body = String(body);
     node.querySelector(".title").textContent = "body " + body;
     node.querySelector(".swatch").style.background = colourOf(body);
+    const skeleton = node.querySelector("canvas.skeleton");
+    const plot = node.querySelector("canvas.plot");
     view = {
       body: body,
       node: node,
-      skeleton: node.querySelector("canvas.skeleton"),
-      plot: node.querySelector("canvas.plot"),
+      skeleton: skeleton,
+      skeletonContext: skeleton.getContext("2d", { alpha: false }),
+      plot: plot,
+      plotContext: plot.getContext("2d", { alpha: false }),
       legend: node.querySelector(".legend"),
       spheres: [],
       segments: [],
-      series: new Map(),  // pair -> [[time, value], ...]
+      series: new Map(),  // pair -> { colour, points: [[time, value], ...], drawn: time of its last point drawn }
       latest: 0,
-      skeletonDirty: false,
+      skeletonDirty: true,
       plotDirty: false,
+      // What the plot's bitmap shows: its scale and the time at its right edge (null: nothing yet).
+      scale: null,
+      drawnTo: null,
+      pointCount: 0,
     };
     wireTeaching(view);
     document.getElementById("nobody").hidden = true;
@@ -79,6 +108,7 @@
     }
     list.insertBefore(node, before);
     bodies.set(body, view);
+    changed(view);
     return view;
   }
 
@@ -101,36 +131,41 @@
       view.skeletonDirty = true;
       addScores(view, b.time, b.pairs);
       ++frames;
-      dirty.add(view);
+      changed(view);
     }
-    schedule();
   }
 
   function addScores(view, t, pairs) {
+    // A clock that went back (a new timeline) starts the plot afresh.
+    if (t < view.latest) {
+      for (const series of view.series.values()) series.points.length = 0;
+      view.drawnTo = null;
+    }
     view.latest = t;
     for (const name of Object.keys(pairs)) {
       let series = view.series.get(name);
       if (!series) {
-        series = [];
+        series = { colour: PAIR_COLOURS[view.series.size % PAIR_COLOURS.length], points: [], drawn: -Infinity };
         view.series.set(name, series);
         const item = document.createElement("li");
         const key = document.createElement("i");
-        key.style.background = PAIR_COLOURS[(view.series.size - 1) % PAIR_COLOURS.length];
+        key.style.background = series.colour;
         item.appendChild(key);
         item.appendChild(document.createTextNode(name));
         view.legend.appendChild(item);
+        view.drawnTo = null;  // a new line: the whole plot again
       }
       const value = pairs[name];
-      if (value !== null) series.push([t, value]);
-      // A clock that went back (a new timeline) starts the plot afresh.
-      while (series.length && (series[0][0] < t - PLOT_SECONDS || series[0][0] > t)) series.shift();
+      if (value !== null) series.points.push([t, value]);
+      let old = 0;
+      while (old < series.points.length && series.points[old][0] < t - PLOT_SECONDS) ++old;
+      if (old) series.points.splice(0, old);
     }
     view.plotDirty = true;
   }
 
   function onEvent(e) {
     ++events;
-    document.body.dataset.events = String(events);
     if (e.kind === "entered") {
       viewOf(e.body);
       setRetired(e.body, false, "");
@@ -141,19 +176,12 @@
         view.spheres = [];
         view.segments = [];
         view.skeletonDirty = true;
-        dirty.add(view);
-        schedule();
+        changed(view);
       }
     }
-    const item = document.createElement("li");
-    item.className = e.kind;
-    item.dataset.body = String(e.body);
-    let text = e.time.toFixed(2) + " s  body " + e.body + "  " + e.kind + "  " + e.label;
-    if (typeof e.confidence === "number") text += "  " + e.confidence.toFixed(2);
-    item.textContent = text;
-    const list = document.getElementById("events");
-    list.insertBefore(item, list.firstChild);
-    while (list.children.length > MAX_EVENTS) list.removeChild(list.lastChild);
+    newEvents.push(e);
+    if (newEvents.length > MAX_EVENTS) newEvents.shift();
+    schedule();
   }
 
   // The page reads the snapshots and the events; the per-frame channels
@@ -165,39 +193,61 @@
 
   // ------------------------------------------------------------ drawing
 
-  // Drawn at most DRAW_HZ times a second, whatever the frame rate: a
-  // tracker's 30 Hz per body times several bodies would otherwise redraw
-  // every canvas for every message.
-  function schedule() {
-    if (drawing) return;
-    drawing = true;
-    const wait = Math.max(0, lastDraw + 1000 / DRAW_HZ - performance.now());
-    setTimeout(() => requestAnimationFrame(draw), wait);
+  function changed(view) {
+    dirty.add(view);
+    schedule();
   }
 
-  function draw() {
-    drawing = false;
-    lastDraw = performance.now();
-    const plots = lastDraw - lastPlot >= 1000 / PLOT_HZ;
-    if (plots) lastPlot = lastDraw;
+  // One animation frame for everything that arrived since the last one, at
+  // most RENDER_HZ a second, and none while nothing arrives.
+  function schedule() {
+    if (renderQueued) return;
+    renderQueued = true;
+    const wait = lastRender + 1000 / RENDER_HZ - performance.now();
+    if (wait > 0) setTimeout(() => requestAnimationFrame(render), wait);
+    else requestAnimationFrame(render);
+  }
+
+  function render(now) {
+    renderQueued = false;
+    lastRender = now;
     for (const view of dirty) {
       if (view.skeletonDirty) drawSkeleton(view);
       view.skeletonDirty = false;
-      if (plots && view.plotDirty) {
-        drawPlot(view);
-        view.plotDirty = false;
-      }
+      if (view.plotDirty) drawPlot(view);
+      view.plotDirty = false;
     }
-    for (const view of [...dirty]) if (!view.plotDirty) dirty.delete(view);
-    if (dirty.size) schedule();
+    dirty.clear();
+    if (newEvents.length) listEvents(newEvents);
+    newEvents = [];
     document.body.dataset.frames = String(frames);
+    document.body.dataset.events = String(events);
+  }
+
+  // The events of one frame, newest first, in one insertion.
+  function listEvents(batch) {
+    const list = document.getElementById("events");
+    const items = document.createDocumentFragment();
+    for (let i = batch.length - 1; i >= 0; --i) {
+      const e = batch[i];
+      const item = document.createElement("li");
+      item.className = e.kind;
+      item.dataset.body = String(e.body);
+      let text = e.time.toFixed(2) + " s  body " + e.body + "  " + e.kind + "  " + e.label;
+      if (typeof e.confidence === "number") text += "  " + e.confidence.toFixed(2);
+      item.textContent = text;
+      items.appendChild(item);
+    }
+    list.insertBefore(items, list.firstChild);
+    for (let n = list.children.length; n > MAX_EVENTS; --n) list.removeChild(list.lastChild);
   }
 
   // Front view of the camera frame: x to the right, y up, 2.4 m tall.
   function drawSkeleton(view) {
     const c = view.skeleton;
-    const g = c.getContext("2d");
-    g.clearRect(0, 0, c.width, c.height);
+    const g = view.skeletonContext;
+    g.fillStyle = BACKGROUND;
+    g.fillRect(0, 0, c.width, c.height);
     const points = view.spheres;
     view.node.dataset.drawn = String(points.length);
     if (!points.length) return;
@@ -221,53 +271,128 @@
       g.lineTo(sx(view.segments[i + 1]), sy(view.segments[i + 1]));
     }
     g.stroke();
+    // The joints as one path: one fill for all of them.
     g.fillStyle = "#1d2430";
+    g.beginPath();
     for (const p of points) {
-      g.beginPath();
+      g.moveTo(sx(p) + 4, sy(p));
       g.arc(sx(p), sy(p), 4, 0, 2 * Math.PI);
-      g.fill();
     }
+    g.fill();
+  }
+
+  // The plot's geometry: the area the lines are drawn in, and its scales.
+  const PLOT_LEFT = 34;
+  const PLOT_TOP = 6;
+  function plotArea(c) {
+    return { left: PLOT_LEFT, right: c.width - 6, top: PLOT_TOP, bottom: c.height - 18 };
+  }
+
+  // The scale from 0 (or the lowest score) to the largest score shown,
+  // rounded up to a step of a 1-2-5 series: it changes, and the whole plot
+  // is redrawn, only when the scores cross a step.
+  function scaleOf(view) {
+    let lo = 0;
+    let hi = 1;
+    for (const series of view.series.values()) {
+      for (const p of series.points) {
+        if (p[1] < lo) lo = p[1];
+        if (p[1] > hi) hi = p[1];
+      }
+    }
+    const nice = (v) => {
+      const step = Math.pow(10, Math.floor(Math.log10(v)));
+      for (const m of [1, 2, 5]) if (m * step >= v) return m * step;
+      return 10 * step;
+    };
+    const scale = { lo: lo < 0 ? -nice(-lo) : 0, hi: nice(hi) };
+    const old = view.scale;
+    return old && old.lo === scale.lo && old.hi === scale.hi ? old : scale;
   }
 
   function drawPlot(view) {
     const c = view.plot;
-    const g = c.getContext("2d");
-    g.clearRect(0, 0, c.width, c.height);
-    let lo = 0;
-    let hi = 1;
-    for (const series of view.series.values()) {
-      for (const [, v] of series) {
-        if (v < lo) lo = v;
-        if (v > hi) hi = v;
-      }
+    const g = view.plotContext;
+    const a = plotArea(c);
+    const perSecond = (a.right - a.left) / PLOT_SECONDS;
+    const scale = scaleOf(view);
+    const t = view.latest;
+    const y = (v) => a.bottom - ((v - scale.lo) / (scale.hi - scale.lo)) * (a.bottom - a.top);
+    let from = a.left;  // where the new part starts
+    const whole = view.drawnTo === null || scale !== view.scale || t - view.drawnTo >= PLOT_SECONDS;
+    if (whole) {
+      drawFrame(view, scale, a, y);
+      for (const series of view.series.values()) series.drawn = -Infinity;
+      view.drawnTo = t;
+    } else {
+      // Scrolled by whole pixels; the remainder waits for the next frame.
+      const shift = Math.floor((t - view.drawnTo) * perSecond);
+      if (shift <= 0) return;
+      view.drawnTo += shift / perSecond;
+      const width = a.right - a.left;
+      g.drawImage(c, a.left + shift, 0, width - shift, a.bottom + 1, a.left, 0, width - shift, a.bottom + 1);
+      from = a.right - shift;
+      g.fillStyle = BACKGROUND;
+      g.fillRect(from, 0, shift, a.bottom + 1);
+      drawGrid(g, scale, a, y, from, a.right);
     }
-    const left = 34;
-    const bottom = c.height - 18;
-    const x = (t) => left + ((t - (view.latest - PLOT_SECONDS)) / PLOT_SECONDS) * (c.width - left - 6);
-    const y = (v) => bottom - ((v - lo) / (hi - lo)) * (bottom - 6);
-    g.strokeStyle = "#d8dde3";
+    const x = (time) => a.right - (view.drawnTo - time) * perSecond;
+    // The new part only: each line from its last point drawn to its newest.
+    g.save();
+    g.beginPath();
+    g.rect(from, 0, a.right - from, a.bottom + 1);
+    g.clip();
+    g.lineWidth = 1.5;
+    let points = 0;
+    for (const series of view.series.values()) {
+      const p = series.points;
+      points += p.length;
+      let i = p.length;
+      while (i > 0 && p[i - 1][0] > series.drawn) --i;
+      if (i === p.length) continue;
+      g.strokeStyle = series.colour;
+      g.beginPath();
+      const first = Math.max(0, i - 1);
+      g.moveTo(x(p[first][0]), y(p[first][1]));
+      for (let k = first + 1; k < p.length; ++k) g.lineTo(x(p[k][0]), y(p[k][1]));
+      if (p.length === 1) g.lineTo(x(p[0][0]) + 1, y(p[0][1]));
+      g.stroke();
+      series.drawn = p[p.length - 1][0];
+    }
+    g.restore();
+    // The clock under the plot.
+    g.fillStyle = BACKGROUND;
+    g.fillRect(a.left, a.bottom + 1, c.width - a.left, c.height - a.bottom - 1);
     g.fillStyle = "#6b7480";
     g.font = "11px system-ui, sans-serif";
+    g.fillText("last " + PLOT_SECONDS + " s, to " + t.toFixed(1) + " s", a.left, c.height - 4);
+    view.pointCount = points;
+    view.node.dataset.points = String(points);
+  }
+
+  // The whole plot: background, scale, grid.
+  function drawFrame(view, scale, a, y) {
+    const c = view.plot;
+    const g = view.plotContext;
+    view.scale = scale;
+    g.fillStyle = BACKGROUND;
+    g.fillRect(0, 0, c.width, c.height);
+    g.fillStyle = "#6b7480";
+    g.font = "11px system-ui, sans-serif";
+    for (const v of [scale.lo, (scale.lo + scale.hi) / 2, scale.hi]) g.fillText(v.toFixed(1), 2, y(v) + 4);
+    drawGrid(g, scale, a, y, a.left, a.right);
+  }
+
+  function drawGrid(g, scale, a, y, from, to) {
+    g.strokeStyle = "#d8dde3";
     g.lineWidth = 1;
     g.beginPath();
-    for (const v of [lo, (lo + hi) / 2, hi]) {
-      g.moveTo(left, y(v));
-      g.lineTo(c.width - 6, y(v));
-      g.fillText(v.toFixed(1), 2, y(v) + 4);
+    for (const v of [scale.lo, (scale.lo + scale.hi) / 2, scale.hi]) {
+      const at = Math.round(y(v)) + 0.5;
+      g.moveTo(from, at);
+      g.lineTo(to, at);
     }
     g.stroke();
-    g.fillText("last " + PLOT_SECONDS + " s, to " + view.latest.toFixed(1) + " s", left, c.height - 4);
-    let points = 0;
-    let index = 0;
-    for (const series of view.series.values()) {
-      g.strokeStyle = PAIR_COLOURS[index++ % PAIR_COLOURS.length];
-      g.lineWidth = 1.5;
-      g.beginPath();
-      series.forEach(([t, v], i) => (i ? g.lineTo(x(t), y(v)) : g.moveTo(x(t), y(v))));
-      g.stroke();
-      points += series.length;
-    }
-    view.node.dataset.points = String(points);
   }
 
   // ------------------------------------------------------------ teaching
