@@ -6,7 +6,12 @@
 //    publishes body tracking (MarkerArray, 30 Hz in its stamps, sent faster
 //    than real time), gives exactly the decisions and the 3 detections of
 //    the file run of the same live recogniser; the bridge is listed in
-//    ros_discovery_info with the writer the events came from.
+//    ros_discovery_info with the writer the events came from. The bridge
+//    runs with --foxglove: a Foxglove WebSocket client (Boost.Beast, that of
+//    test_foxglove_server) on 127.0.0.1 receives its live view of the
+//    recording: every event the bridge publishes on /hammer/events, a scene
+//    entity and the confidences of /hammer/confidences per frame, the
+//    page's snapshots and, when the bridge stops, the channels' unadvertise.
 // 2. Malformed and out-of-range input (NaN positions, unknown joint ids,
 //    bad stamps, a body that vanishes mid-dance) is reported on
 //    /hammer/events and the bridge goes on.
@@ -18,12 +23,6 @@
 //    markers, are published as detections labelled with the gesture's name:
 //    exactly those of the file run of the same banks.
 // 5. A gesture taught on /hammer/control is learned, saved and recorded.
-// 6. With --foxglove, a Foxglove WebSocket client (Boost.Beast, as in
-//    test_foxglove_server) on 127.0.0.1 receives the bridge's live view of
-//    the recording: a scene entity and the pairs' confidences per frame
-//    (the confidences /hammer/confidences carries), every event the bridge
-//    publishes on /hammer/events, the page's snapshots and, when the bridge
-//    stops, the channels' unadvertise.
 //
 // Every bridge process is stopped by its test (BridgeProcess).
 
@@ -33,9 +32,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
-#include <cstdint>
 #include <limits>
 #include <map>
 #include <memory>
@@ -238,19 +237,177 @@ struct Session {
   peer::Writer<MarkerArray, visualization_msgs::msg::dds_::MarkerArray_PubSubType> markers;
 };
 
-TEST(Ros2Bridge, RecordingAsAzureKinectMarkersGivesTheFileRunsEvents) {
+// The live view's messages as a client subscribed to every channel gets
+// them, read on a thread of their own until the bridge closes the connection.
+struct LiveView {
+  explicit LiveView(unsigned short port) : client(port) {
+    EXPECT_FALSE(client.handshakeError()) << client.handshakeError().message();
+    const nlohmann::json info = client.readJson();
+    EXPECT_EQ(info["op"], "serverInfo");
+    EXPECT_EQ(info["name"], "hammer-ros2");
+    const nlohmann::json advertise = client.readJson();
+    EXPECT_EQ(advertise["op"], "advertise");
+    std::uint32_t id = 1;
+    for (const nlohmann::json& c : advertise["channels"]) {
+      topics[id] = c["topic"].get<std::string>();
+      channels.push_back(c["id"].get<std::uint32_t>());
+      client.subscribe(id++, channels.back());
+    }
+    // Subscribed once the server has answered what was sent after.
+    EXPECT_EQ(client.barrier()["op"], "status");
+    reader = std::thread([this] {
+      try {
+        for (;;) {
+          bool text = false;
+          const std::string m = client.read(text);
+          if (text) {
+            const nlohmann::json j = nlohmann::json::parse(m);
+            if (j["op"] == "unadvertise") unadvertised = j["channelIds"].get<std::vector<std::uint32_t>>();
+            continue;
+          }
+          const std::string& topic =
+              topics[static_cast<std::uint32_t>(HAMMER::testing::littleEndian(m, 1, 4))];
+          received[topic].push_back(nlohmann::json::parse(m.substr(13)));
+          stamps[topic].push_back(HAMMER::testing::littleEndian(m, 5, 8));
+        }
+      } catch (const std::exception&) {
+        // The connection closed: the end of the stream.
+      }
+    });
+  }
+  ~LiveView() { end(); }
+  /** Waits for the end of the connection (the bridge stopped). */
+  void end() {
+    if (reader.joinable()) reader.join();
+  }
+
+  HAMMER::testing::FoxgloveClient client;
+  std::map<std::uint32_t, std::string> topics;  // subscription id -> topic
+  std::vector<std::uint32_t> channels;
+  // Written by the reader thread, read after end().
+  std::map<std::string, std::vector<nlohmann::json>> received;
+  std::map<std::string, std::vector<std::uint64_t>> stamps;
+  std::vector<std::uint32_t> unadvertised;
+  std::thread reader;
+};
+
+std::uint64_t nanosecondsOf(double seconds) {
+  return static_cast<std::uint64_t>(std::llround(seconds * 1e9));
+}
+
+/** The port of the live view the bridge printed ("live view on ws://127.0.0.1:PORT"); 0 if it never did. */
+unsigned short liveViewPort(peer::BridgeProcess& bridge) {
+  std::string port = "0";
+  peer::retryUntil(
+      kTimeout, [] {},
+      [&] {
+        const std::string log = bridge.log();
+        const std::string said = "live view on ws://127.0.0.1:";
+        const std::size_t at = log.find(said);
+        if (at == std::string::npos) return false;
+        port = log.substr(at + said.size(), log.find(' ', at + said.size()) - at - said.size());
+        return true;
+      });
+  return static_cast<unsigned short>(std::stoul(port));
+}
+
+/**
+ * What @p view received while the bridge of @p s recognised @p frames (one
+ * body, 0) and stopped: every event the bridge published, a scene entity
+ * and the confidences of /hammer/confidences (@p ros) per frame, snapshots,
+ * the unadvertise at the end, nothing dropped.
+ */
+void expectTheLiveViewOf(Session& s, LiveView& view, const std::vector<skeleton::Skeleton>& frames,
+                         const std::vector<hammer_msgs::msg::dds_::Confidences_>& ros) {
+  // Every event the bridge published (decisions, detections, the body
+  // entering and retired), on /hammer/events in the same order.
+  std::vector<EventMsg> published;
+  for (const EventMsg& e : s.events.snapshot()) {
+    if (e.kind_() != "rejected") published.push_back(e);
+  }
+  const std::vector<nlohmann::json>& events = view.received["/hammer/events"];
+  ASSERT_EQ(events.size(), published.size()) << s.bridge.log();
+  std::size_t detections = 0;
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    SCOPED_TRACE("event " + std::to_string(i) + ": " + events[i].dump());
+    EXPECT_EQ(events[i]["kind"], published[i].kind_());
+    EXPECT_EQ(std::to_string(events[i]["body"].get<long long>()), published[i].body_id_());
+    EXPECT_EQ(events[i]["label"], published[i].label_());
+    EXPECT_NEAR(events[i]["time"].get<double>(), seconds(published[i]), 1e-6);
+    if (events[i].contains("confidence") && published[i].kind_() != "retired") {
+      EXPECT_NEAR(events[i]["confidence"].get<double>(), published[i].confidence_(), 1e-4);
+    }
+    detections += events[i]["kind"] == "detection";
+  }
+  EXPECT_EQ(detections, 3u);
+
+  // A scene entity and the confidences per frame, stamped with the frame's
+  // time; the scores are those of /hammer/confidences.
+  const std::vector<nlohmann::json>& scenes = view.received["/hammer/scene"];
+  ASSERT_EQ(scenes.size(), frames.size() + 1) << "a frame each, and the deletion at the end";
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const nlohmann::json& entity = scenes[i]["entities"][0];
+    ASSERT_EQ(entity["id"], "body/0") << i;
+    // The stamp went through the markers' sec and nanosec: within a microsecond.
+    ASSERT_NEAR(double(view.stamps["/hammer/scene"][i]), double(nanosecondsOf(frames[i].time)), 1e3) << i;
+    ASSERT_FALSE(entity["spheres"].empty()) << i;
+  }
+  EXPECT_EQ(scenes.back()["deletions"][0]["id"], "body/0");
+  const std::vector<nlohmann::json>& scores = view.received["/hammer/confidences"];
+  ASSERT_EQ(scores.size(), frames.size());
+  ASSERT_EQ(ros.size(), frames.size());
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    SCOPED_TRACE("frame " + std::to_string(i));
+    EXPECT_NEAR(scores[i]["time"].get<double>(), frames[i].time, 1e-6);
+    const nlohmann::json& pairs = scores[i]["pairs"];
+    ASSERT_EQ(pairs.size(), ros[i].pair_names_().size());
+    for (std::size_t k = 0; k < ros[i].pair_names_().size(); ++k)
+      ASSERT_NEAR(pairs[ros[i].pair_names_()[k]].get<double>(), ros[i].values_()[k], 1e-6);
+  }
+
+  // The page's snapshots: body 0 as one of its frames had it.
+  const std::vector<nlohmann::json>& snapshots = view.received["/hammer/view"];
+  ASSERT_FALSE(snapshots.empty());
+  for (const nlohmann::json& snapshot : snapshots) {
+    ASSERT_EQ(snapshot["bodies"].size(), 1u) << snapshot.dump();
+    const nlohmann::json& body = snapshot["bodies"][0];
+    EXPECT_EQ(body["body"], 0);
+    const auto frame = std::find_if(frames.begin(), frames.end(), [&](const skeleton::Skeleton& f) {
+      return std::fabs(f.time - body["time"].get<double>()) < 1e-6;
+    });
+    ASSERT_NE(frame, frames.end()) << body["time"];
+    EXPECT_EQ(body["joints"].size(),
+              scenes[std::size_t(frame - frames.begin())]["entities"][0]["spheres"].size());
+    EXPECT_EQ(body["pairs"].size(), 11u);
+  }
+
+  std::vector<std::uint32_t> unadvertised = view.unadvertised;
+  std::sort(unadvertised.begin(), unadvertised.end());
+  std::vector<std::uint32_t> advertised = view.channels;
+  std::sort(advertised.begin(), advertised.end());
+  EXPECT_EQ(unadvertised, advertised);
+  EXPECT_NE(s.bridge.log().find("live view: 1 viewers"), std::string::npos) << s.bridge.log();
+  EXPECT_NE(s.bridge.log().find(" 0 dropped (slow viewers)"), std::string::npos) << s.bridge.log();
+}
+
+TEST(Ros2Bridge, RecordingAsAzureKinectMarkersGivesTheFileRunsEventsAndItsLiveView) {
   const std::string recording = macarena::defaultRecordingPath();
   const std::vector<live::Event> expected = fileRun(recording);
   std::size_t expectedDetections = 0;
   for (const live::Event& e : expected) expectedDetections += e.kind == live::EventKind::Detection ? 1 : 0;
   ASSERT_EQ(expectedDetections, 3u);
 
-  Session s(0);
+  // Watched live (the queue is one no viewer can fill here: every message must arrive).
+  Session s(0, {"--foxglove", "127.0.0.1:0", "--foxglove-queue", "100000"});
   peer::Reader<hammer_msgs::msg::dds_::Confidences_, hammer_msgs::msg::dds_::Confidences_PubSubType>
       confidences(s.participant, "rt/hammer/confidences", {true, false, 0});
   peer::Reader<trajectory_msgs::msg::dds_::JointTrajectory_,
                trajectory_msgs::msg::dds_::JointTrajectory_PubSubType>
       trajectories(s.participant, "rt/hammer/joint_trajectory", {true, false, 0});
+  const unsigned short port = liveViewPort(s.bridge);
+  ASSERT_NE(port, 0) << s.bridge.log();
+  LiveView view(port);
+  ASSERT_EQ(view.channels.size(), 4u);
   s.replay(recording);
   if (HasFatalFailure()) return;
   const std::size_t frames = readFrames(recording).size();
@@ -307,6 +464,9 @@ TEST(Ros2Bridge, RecordingAsAzureKinectMarkersGivesTheFileRunsEvents) {
                                         r.shoulderPitch, r.shoulderRoll, r.elbowYaw, r.elbowRoll};
     EXPECT_EQ(t[i].points_()[0].positions_(), joints) << "decision " << i;
   }
+
+  view.end();
+  expectTheLiveViewOf(s, view, readFrames(recording), c);
 
   // ros_discovery_info: a participant Fast DDS discovered, one node
   // /hammer_ros2 whose writers include the one the events came from.
@@ -686,158 +846,6 @@ TEST(Ros2Bridge, AGestureTaughtOnTheControlTopicIsLearnedSavedAndRecorded) {
   }
   EXPECT_EQ(rows, 200u);
   EXPECT_EQ(labelled, 60u);
-}
-
-// The live view's messages as a client subscribed to every channel gets
-// them, read on a thread of their own until the bridge closes the connection.
-struct LiveView {
-  explicit LiveView(unsigned short port) : client(port) {
-    EXPECT_FALSE(client.handshakeError()) << client.handshakeError().message();
-    const nlohmann::json info = client.readJson();
-    EXPECT_EQ(info["op"], "serverInfo");
-    EXPECT_EQ(info["name"], "hammer-ros2");
-    const nlohmann::json advertise = client.readJson();
-    EXPECT_EQ(advertise["op"], "advertise");
-    std::uint32_t id = 1;
-    for (const nlohmann::json& c : advertise["channels"]) {
-      topics[id] = c["topic"].get<std::string>();
-      channels.push_back(c["id"].get<std::uint32_t>());
-      client.subscribe(id++, channels.back());
-    }
-    // Subscribed once the server has answered what was sent after.
-    EXPECT_EQ(client.barrier()["op"], "status");
-    reader = std::thread([this] {
-      try {
-        for (;;) {
-          bool text = false;
-          const std::string m = client.read(text);
-          if (text) {
-            const nlohmann::json j = nlohmann::json::parse(m);
-            if (j["op"] == "unadvertise") unadvertised = j["channelIds"].get<std::vector<std::uint32_t>>();
-            continue;
-          }
-          const std::string& topic = topics[static_cast<std::uint32_t>(HAMMER::testing::littleEndian(m, 1, 4))];
-          received[topic].push_back(nlohmann::json::parse(m.substr(13)));
-          stamps[topic].push_back(HAMMER::testing::littleEndian(m, 5, 8));
-        }
-      } catch (const std::exception&) {
-        // The connection closed: the end of the stream.
-      }
-    });
-  }
-  ~LiveView() { end(); }
-  /** Waits for the end of the connection (the bridge stopped). */
-  void end() {
-    if (reader.joinable()) reader.join();
-  }
-
-  HAMMER::testing::FoxgloveClient client;
-  std::map<std::uint32_t, std::string> topics;  // subscription id -> topic
-  std::vector<std::uint32_t> channels;
-  // Written by the reader thread, read after end().
-  std::map<std::string, std::vector<nlohmann::json>> received;
-  std::map<std::string, std::vector<std::uint64_t>> stamps;
-  std::vector<std::uint32_t> unadvertised;
-  std::thread reader;
-};
-
-std::uint64_t nanosecondsOf(double seconds) { return static_cast<std::uint64_t>(std::llround(seconds * 1e9)); }
-
-TEST(Ros2Bridge, TheLiveViewShowsTheBridgesFramesConfidencesAndEvents) {
-  const std::string recording = macarena::defaultRecordingPath();
-  const std::vector<skeleton::Skeleton> frames = readFrames(recording);
-  // A queue no viewer can fill here: every message must arrive.
-  Session s(1, {"--foxglove", "127.0.0.1:0", "--foxglove-queue", "100000"});
-  peer::Reader<hammer_msgs::msg::dds_::Confidences_, hammer_msgs::msg::dds_::Confidences_PubSubType>
-      confidences(s.participant, "rt/hammer/confidences", {true, false, 0});
-  std::string port;
-  ASSERT_TRUE(peer::retryUntil(
-      kTimeout, [] {},
-      [&] {
-        const std::string log = s.bridge.log();
-        const std::string said = "live view on ws://127.0.0.1:";
-        const std::size_t at = log.find(said);
-        if (at == std::string::npos) return false;
-        port = log.substr(at + said.size(), log.find(' ', at + said.size()) - at - said.size());
-        return true;
-      }))
-      << s.bridge.log();
-  LiveView view(static_cast<unsigned short>(std::stoul(port)));
-  ASSERT_EQ(view.channels.size(), 4u);
-  s.replay(recording);
-  if (HasFatalFailure()) return;
-  view.end();
-
-  // Every event the bridge published (decisions, detections, the body
-  // entering and retired), on /hammer/events in the same order.
-  std::vector<EventMsg> published;
-  for (const EventMsg& e : s.events.snapshot()) {
-    if (e.kind_() != "rejected") published.push_back(e);
-  }
-  const std::vector<nlohmann::json>& events = view.received["/hammer/events"];
-  ASSERT_EQ(events.size(), published.size()) << s.bridge.log();
-  std::size_t detections = 0;
-  for (std::size_t i = 0; i < events.size(); ++i) {
-    SCOPED_TRACE("event " + std::to_string(i) + ": " + events[i].dump());
-    EXPECT_EQ(events[i]["kind"], published[i].kind_());
-    EXPECT_EQ(std::to_string(events[i]["body"].get<long long>()), published[i].body_id_());
-    EXPECT_EQ(events[i]["label"], published[i].label_());
-    EXPECT_NEAR(events[i]["time"].get<double>(), seconds(published[i]), 1e-6);
-    if (events[i].contains("confidence") && published[i].kind_() != "retired") {
-      EXPECT_NEAR(events[i]["confidence"].get<double>(), published[i].confidence_(), 1e-4);
-    }
-    detections += events[i]["kind"] == "detection";
-  }
-  EXPECT_EQ(detections, 3u);
-
-  // A scene entity and the confidences per frame, stamped with the frame's
-  // time; the scores are those of /hammer/confidences.
-  const std::vector<nlohmann::json>& scenes = view.received["/hammer/scene"];
-  ASSERT_EQ(scenes.size(), frames.size() + 1) << "a frame each, and the deletion at the end";
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const nlohmann::json& entity = scenes[i]["entities"][0];
-    ASSERT_EQ(entity["id"], "body/0") << i;
-    // The stamp went through the markers' sec and nanosec: within a microsecond.
-    ASSERT_NEAR(double(view.stamps["/hammer/scene"][i]), double(nanosecondsOf(frames[i].time)), 1e3) << i;
-    ASSERT_FALSE(entity["spheres"].empty()) << i;
-  }
-  EXPECT_EQ(scenes.back()["deletions"][0]["id"], "body/0");
-  const std::vector<nlohmann::json>& scores = view.received["/hammer/confidences"];
-  ASSERT_TRUE(confidences.waitFor(kTimeout, [&](const auto& all) { return all.size() >= frames.size(); }));
-  const auto ros = confidences.snapshot();
-  ASSERT_EQ(scores.size(), frames.size());
-  ASSERT_EQ(ros.size(), frames.size());
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    SCOPED_TRACE("frame " + std::to_string(i));
-    EXPECT_NEAR(scores[i]["time"].get<double>(), frames[i].time, 1e-6);
-    const nlohmann::json& pairs = scores[i]["pairs"];
-    ASSERT_EQ(pairs.size(), ros[i].pair_names_().size());
-    for (std::size_t k = 0; k < ros[i].pair_names_().size(); ++k)
-      ASSERT_NEAR(pairs[ros[i].pair_names_()[k]].get<double>(), ros[i].values_()[k], 1e-6);
-  }
-
-  // The page's snapshots: body 0 as one of its frames had it.
-  const std::vector<nlohmann::json>& snapshots = view.received["/hammer/view"];
-  ASSERT_FALSE(snapshots.empty());
-  for (const nlohmann::json& snapshot : snapshots) {
-    ASSERT_EQ(snapshot["bodies"].size(), 1u) << snapshot.dump();
-    const nlohmann::json& body = snapshot["bodies"][0];
-    EXPECT_EQ(body["body"], 0);
-    const auto frame = std::find_if(frames.begin(), frames.end(), [&](const skeleton::Skeleton& f) {
-      return std::fabs(f.time - body["time"].get<double>()) < 1e-6;
-    });
-    ASSERT_NE(frame, frames.end()) << body["time"];
-    EXPECT_EQ(body["joints"].size(), scenes[std::size_t(frame - frames.begin())]["entities"][0]["spheres"].size());
-    EXPECT_EQ(body["pairs"].size(), 11u);
-  }
-
-  std::vector<std::uint32_t> unadvertised = view.unadvertised;
-  std::sort(unadvertised.begin(), unadvertised.end());
-  std::vector<std::uint32_t> advertised = view.channels;
-  std::sort(advertised.begin(), advertised.end());
-  EXPECT_EQ(unadvertised, advertised);
-  EXPECT_NE(s.bridge.log().find("live view: 1 viewers"), std::string::npos) << s.bridge.log();
-  EXPECT_NE(s.bridge.log().find(" 0 dropped (slow viewers)"), std::string::npos) << s.bridge.log();
 }
 
 }  // namespace

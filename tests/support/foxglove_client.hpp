@@ -10,12 +10,12 @@
 #include <cstdint>
 #include <string>
 
+#include <gtest/gtest.h>
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 namespace HAMMER {
@@ -26,7 +26,8 @@ constexpr const char* kFoxgloveSubprotocol = "foxglove.websocket.v1";
 
 class FoxgloveClient {
  public:
-  /** Connects to 127.0.0.1:@p port asking for @p subprotocol (none if null); handshakeError() says how it went. */
+  /** Connects to 127.0.0.1:@p port asking for @p subprotocol (none if null); handshakeError() says how it
+   * went. */
   explicit FoxgloveClient(unsigned short port, const char* subprotocol = kFoxgloveSubprotocol) : ws_(io_) {
     boost::asio::ip::tcp::resolver resolver(io_);
     boost::asio::connect(ws_.next_layer(), resolver.resolve("127.0.0.1", std::to_string(port)));
@@ -68,7 +69,8 @@ class FoxgloveClient {
     ws_.write(boost::asio::buffer(bytes));
   }
   void subscribe(std::uint32_t id, std::uint32_t channel) {
-    send(nlohmann::json{{"op", "subscribe"}, {"subscriptions", {{{"id", id}, {"channelId", channel}}}}}.dump());
+    send(nlohmann::json{{"op", "subscribe"}, {"subscriptions", {{{"id", id}, {"channelId", channel}}}}}
+             .dump());
   }
   /**
    * The server answers requests in order: a subscription to a channel that

@@ -157,6 +157,16 @@ bool boneOf(const skeleton::Skeleton& s, Joint joint, Joint& from) {
   return false;
 }
 
+// Calls @p f(from, to) for every bone of @p s, in joint order: the scene's
+// line list and the page's snapshot draw the same bones.
+template <typename F>
+void forEachBone(const skeleton::Skeleton& s, const F& f) {
+  for (const Joint joint : skeleton::allJoints()) {
+    Joint from = joint;
+    if (s.has(joint) && boneOf(s, joint, from)) f(from, joint);
+  }
+}
+
 // Colours of bodies, by id (the page uses the same order).
 const std::array<std::array<double, 3>, 6> kColours = {{{0.12, 0.47, 0.71},
                                                         {0.84, 0.15, 0.16},
@@ -175,27 +185,37 @@ void appendTime(std::string& out, double seconds) {
       "{\"sec\":" + std::to_string(ns / 1000000000u) + ",\"nsec\":" + std::to_string(ns % 1000000000u) + "}";
 }
 
+// Numbers with @p decimals digits as one JSON value: an object of @p names
+// (`{"x":1,"y":2,"z":3}`), or an array (`[1,2,3]`) without names. Every
+// vector, colour and joint of the channels is written by it.
+template <std::size_t N>
+void appendNumbers(std::string& out, const std::array<double, N>& values, int decimals,
+                   const std::array<const char*, N>* names = nullptr) {
+  out += names != nullptr ? "{" : "[";
+  for (std::size_t i = 0; i < N; ++i) {
+    if (i != 0) out += ",";
+    if (names != nullptr) {
+      out += "\"";
+      out += (*names)[i];
+      out += "\":";
+    }
+    format::appendJsonNumber(out, values[i], decimals);
+  }
+  out += names != nullptr ? "}" : "]";
+}
+
+const std::array<const char*, 3> kXyz = {{"x", "y", "z"}};
+const std::array<const char*, 4> kRgba = {{"r", "g", "b", "a"}};
+
 void appendVector(std::string& out, const skeleton::Vector3& v) {
-  out += "{\"x\":";
-  format::appendJsonNumber(out, v.x, 4);
-  out += ",\"y\":";
-  format::appendJsonNumber(out, v.y, 4);
-  out += ",\"z\":";
-  format::appendJsonNumber(out, v.z, 4);
-  out += "}";
+  appendNumbers<3>(out, {{v.x, v.y, v.z}}, 4, &kXyz);
 }
 
 void appendColour(std::string& out, std::int64_t body) {
   const std::size_t n = kColours.size();
   const std::array<double, 3>& c = kColours
       [static_cast<std::size_t>(((body % static_cast<std::int64_t>(n)) + static_cast<std::int64_t>(n))) % n];
-  out += "{\"r\":";
-  format::appendJsonNumber(out, c[0], 2);
-  out += ",\"g\":";
-  format::appendJsonNumber(out, c[1], 2);
-  out += ",\"b\":";
-  format::appendJsonNumber(out, c[2], 2);
-  out += ",\"a\":1}";
+  appendNumbers<4>(out, {{c[0], c[1], c[2], 1.0}}, 2, &kRgba);
 }
 
 void appendPose(std::string& out, const skeleton::Vector3& position) {
@@ -229,15 +249,13 @@ std::string sceneOf(const skeleton::Skeleton& s) {
   appendPose(out, skeleton::Vector3());
   out += ",\"thickness\":0.02,\"scale_invariant\":false,\"points\":[";
   first = true;
-  for (const Joint joint : skeleton::allJoints()) {
-    Joint from = joint;
-    if (!s.has(joint) || !boneOf(s, joint, from)) continue;
+  forEachBone(s, [&](Joint from, Joint to) {
     if (!first) out += ",";
     first = false;
     appendVector(out, s[from].position);
     out += ",";
-    appendVector(out, s[joint].position);
-  }
+    appendVector(out, s[to].position);
+  });
   out += "],\"color\":";
   appendColour(out, s.body);
   out += ",\"colors\":[],\"indices\":[]}],\"texts\":[";
@@ -277,21 +295,25 @@ class WatchBank : public live::BodyBank {
 
 }  // namespace
 
+// Every channel's messages pass here: formatted only for a channel somebody subscribed to.
+template <typename Format>
+void Watch::publish(std::uint32_t channel, double time, const Format& format) {
+  if (server_.subscribed(channel)) server_.publish(channel, nanoseconds(time), format());
+}
+
 // The events as the JSON lines write them, and the retired bodies' scene deletions.
 class Watch::Sink : public live::EventSink {
  public:
   explicit Sink(Watch& watch) : watch_(watch) {}
   void event(const live::Event& event) override {
-    if (watch_.server_.subscribed(watch_.events_))
-      watch_.publishEvent(event.time, live::JsonLinesSink::format(event));
+    watch_.publish(watch_.events_, event.time, [&] { return live::JsonLinesSink::format(event); });
   }
   void bodyEntered(std::int64_t body, double time) override {
-    if (watch_.server_.subscribed(watch_.events_))
-      watch_.publishEvent(time, live::JsonLinesSink::formatEntered(body, time));
+    watch_.publish(watch_.events_, time, [&] { return live::JsonLinesSink::formatEntered(body, time); });
   }
   void bodyRetired(std::int64_t body, double lastSeen, double now, live::RetireReason reason) override {
-    if (watch_.server_.subscribed(watch_.events_))
-      watch_.publishEvent(lastSeen, live::JsonLinesSink::formatRetired(body, lastSeen, now, reason));
+    watch_.publish(watch_.events_, lastSeen,
+                   [&] { return live::JsonLinesSink::formatRetired(body, lastSeen, now, reason); });
     watch_.deleteBody(body, lastSeen);
   }
 
@@ -323,8 +345,7 @@ live::BankFactory Watch::banks(const live::BankFactory& inner) {
 live::EventSink& Watch::sink() { return *sink_; }
 
 void Watch::skeleton(const live::Frame& frame) {
-  if (server_.subscribed(scene_))
-    server_.publish(scene_, nanoseconds(frame.skeleton.time), sceneOf(frame.skeleton));
+  publish(scene_, frame.skeleton.time, [&] { return sceneOf(frame.skeleton); });
   if (server_.subscribed(view_)) viewSkeleton(frame.skeleton, views_[frame.skeleton.body]);
 }
 
@@ -343,12 +364,11 @@ void Watch::scores(const live::Frame& frame, const live::BodyBank& bank) {
     format::appendJsonNumber(pairs, values_[i], 6);
   }
   pairs += "}";
-  if (confidences) {
+  publish(confidences_, frame.skeleton.time, [&] {
     std::string out = "{\"body\":" + std::to_string(frame.skeleton.body) + ",\"time\":";
     format::appendJsonNumber(out, frame.skeleton.time, 6);
-    out += ",\"pairs\":" + pairs + "}";
-    server_.publish(confidences_, nanoseconds(frame.skeleton.time), std::move(out));
-  }
+    return out + ",\"pairs\":" + pairs + "}";
+  });
   if (view) {
     views_[frame.skeleton.body].pairs = std::move(pairs);
     publishView(frame);
@@ -366,24 +386,17 @@ void Watch::viewSkeleton(const skeleton::Skeleton& s, BodyView& view) {
     if (!s.has(joint)) continue;
     at[skeleton::jointIndex(joint)] = n++;
     const skeleton::Vector3& p = s[joint].position;
-    out += n == 1 ? "[" : ",[";
-    format::appendJsonNumber(out, p.x, 3);
-    out += ",";
-    format::appendJsonNumber(out, p.y, 3);
-    out += ",";
-    format::appendJsonNumber(out, p.z, 3);
-    out += "]";
+    if (n != 1) out += ",";
+    appendNumbers<3>(out, {{p.x, p.y, p.z}}, 3);
   }
   out += "],\"bones\":[";
   bool first = true;
-  for (const Joint joint : skeleton::allJoints()) {
-    Joint from = joint;
-    if (!s.has(joint) || !boneOf(s, joint, from)) continue;
+  forEachBone(s, [&](Joint from, Joint to) {
     out += first ? "" : ",";
     first = false;
-    out += std::to_string(at[skeleton::jointIndex(from)]) + "," +
-           std::to_string(at[skeleton::jointIndex(joint)]);
-  }
+    out +=
+        std::to_string(at[skeleton::jointIndex(from)]) + "," + std::to_string(at[skeleton::jointIndex(to)]);
+  });
   out += "]";
 }
 
@@ -407,19 +420,15 @@ void Watch::publishView(const live::Frame& frame) {
   server_.publish(view_, nanoseconds(frame.skeleton.time), std::move(out));
 }
 
-void Watch::publishEvent(double time, std::string line) {
-  server_.publish(events_, nanoseconds(time), std::move(line));
-}
-
 void Watch::deleteBody(std::int64_t body, double time) {
   views_.erase(body);
-  if (!server_.subscribed(scene_)) return;
-  std::string out = "{\"deletions\":[{\"timestamp\":";
-  appendTime(out, time);
-  out += ",\"type\":0,\"id\":";
-  format::appendJsonString(out, entityId(body));
-  out += "}],\"entities\":[]}";
-  server_.publish(scene_, nanoseconds(time), std::move(out));
+  publish(scene_, time, [&] {
+    std::string out = "{\"deletions\":[{\"timestamp\":";
+    appendTime(out, time);
+    out += ",\"type\":0,\"id\":";
+    format::appendJsonString(out, entityId(body));
+    return out + "}],\"entities\":[]}";
+  });
 }
 
 void writeWatchSummary(std::ostream& text, const std::string& prefix, const FoxgloveStats& stats) {

@@ -111,7 +111,9 @@ class Watch {
   };
   void viewSkeleton(const skeleton::Skeleton& s, BodyView& view);
   void publishView(const live::Frame& frame);
-  void publishEvent(double time, std::string line);
+  /** Publishes format() on @p channel, stamped @p time (s), if anybody subscribed to it. */
+  template <typename Format>
+  void publish(std::uint32_t channel, double time, const Format& format);
   void deleteBody(std::int64_t body, double time);
 
   FoxgloveServer server_;

@@ -10,11 +10,14 @@
 //   one animation frame, at most RENDER_HZ times a second, draws it all
 //   (skeletons, plots, the event list, the data attributes), so that the
 //   browser composites one frame per snapshot rather than one per message;
+//   the event list is updated at most EVENTS_HZ times a second;
+// - a body's panel scrolled out of sight is not drawn; it is drawn whole
+//   again as it comes back into view;
 // - a plot is drawn incrementally: its bitmap is scrolled left by the time
 //   gone by and only the new column is drawn; the whole plot is redrawn
 //   only when its scale, its pairs or its clock change;
-// - the event list is rebuilt once per frame from the events of that
-//   frame, never per message;
+// - the events that arrived since the list was last updated go into it in
+//   one insertion, never one per message;
 // - the canvases are opaque, their size in CSS pixels, no shadows or
 //   transparency; the panels are layout-contained, so a change inside one
 //   lays out and paints that panel alone.
@@ -39,18 +42,23 @@
   // time; every snapshot still reaches the plots, which keep ten points a
   // second.
   const RENDER_HZ = 5;
+  // The event list, text a person reads, at most twice a second: new lines
+  // shift the whole list, so that each listing repaints all of it.
+  const EVENTS_HZ = 2;
   const MAX_EVENTS = 40;
 
   const topics = new Map();         // subscription id -> topic
   const subscribedChannels = new Map();  // channel id -> subscription id
   const bodies = new Map();         // body id -> view
   const dirty = new Set();          // views changed since the last frame
+  const panels = new Map();         // a body's <article> -> its view
   let newEvents = [];               // events since the last frame, oldest first
   let frames = 0;
   let events = 0;
   let nextSubscription = 1;
   let renderQueued = false;
   let lastRender = -1e9;
+  let lastListed = -1e9;
   const decoder = new TextDecoder();
 
   function colourOf(body) {
@@ -94,7 +102,10 @@
       scale: null,
       drawnTo: null,
       pointCount: 0,
+      visible: true,  // until the observer says otherwise
     };
+    panels.set(node, view);
+    visibility.observe(node);
     wireTeaching(view);
     document.getElementById("nobody").hidden = true;
     // In the order of their ids.
@@ -193,6 +204,20 @@
 
   // ------------------------------------------------------------ drawing
 
+  // Which panels are in sight: one out of it keeps its data and is drawn
+  // whole when it comes back.
+  const visibility = new IntersectionObserver((entries) => {
+    for (const entry of entries) {
+      const view = panels.get(entry.target);
+      view.visible = entry.isIntersecting;
+      if (!view.visible) continue;
+      view.skeletonDirty = true;
+      view.plotDirty = true;
+      view.drawnTo = null;
+      changed(view);
+    }
+  });
+
   function changed(view) {
     dirty.add(view);
     schedule();
@@ -212,16 +237,22 @@
     renderQueued = false;
     lastRender = now;
     for (const view of dirty) {
+      if (!view.visible) continue;
       if (view.skeletonDirty) drawSkeleton(view);
       view.skeletonDirty = false;
       if (view.plotDirty) drawPlot(view);
       view.plotDirty = false;
     }
     dirty.clear();
-    if (newEvents.length) listEvents(newEvents);
-    newEvents = [];
+    if (newEvents.length && now - lastListed >= 1000 / EVENTS_HZ) {
+      listEvents(newEvents);
+      newEvents = [];
+      lastListed = now;
+      document.body.dataset.events = String(events);
+    } else if (newEvents.length) {
+      schedule();  // listed by a later frame
+    }
     document.body.dataset.frames = String(frames);
-    document.body.dataset.events = String(events);
   }
 
   // The events of one frame, newest first, in one insertion.
