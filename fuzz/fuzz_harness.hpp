@@ -76,14 +76,25 @@ inline void checkFrame(const skeleton::Skeleton& frame, double previousTime, boo
   }
 }
 
+/** Whether a reader promises frames in time order: every reader does,
+ *  except a CSV reader of a file with a `body` column, whose rows of several
+ *  people interleave in any order and whose consumer checks each person's
+ *  order (docs/recording_format.md, "Several people"). */
+template <class Reader>
+bool promisesTimeOrder(const Reader&) {
+  return true;
+}
+inline bool promisesTimeOrder(const skeleton::CsvSkeletonReader& reader) { return !reader.hasBodyColumn(); }
+
 /** Reads every frame; @p perFrame checks format-specific properties. */
 template <class Reader, class PerFrame>
 void readAll(Reader& reader, const std::string& text, PerFrame perFrame) {
   skeleton::Skeleton frame;
+  const bool ordered = promisesTimeOrder(reader);
   double previousTime = 0;
   std::size_t frames = 0;
   while (reader.next(frame)) {
-    checkFrame(frame, previousTime, frames == 0);
+    checkFrame(frame, previousTime, frames == 0 || !ordered);
     perFrame(reader, frame, frames);
     previousTime = frame.time;
     ++frames;

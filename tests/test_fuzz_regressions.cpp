@@ -63,6 +63,24 @@ TEST(FuzzHarness, ReportsBrokenPromises) {
   EXPECT_NO_THROW(HAMMER::fuzz::checkFrame(early, 1.0, false));
 }
 
+// A file with a `body` column interleaves the rows of several people in any
+// order, and each person's order is its consumer's to check (the router:
+// docs/recording_format.md). The harness once held such rows to one time
+// order and the fuzzer found fuzz/corpus/csv_reader/interleaved_bodies_*;
+// without the column the reader's own order is still held.
+TEST(FuzzHarness, TimeOrderIsHeldOnlyWhereTheReaderPromisesIt) {
+  const auto run = [](const std::string& text) {
+    return HAMMER::fuzz::csvReader(reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
+  };
+  EXPECT_NO_THROW(run("time,body,head_x,head_y,head_z\n1,7,0,0,2\n0,3,0,0,2\n0.5,7,0,0,2\n"));
+  std::istringstream interleaved("time,body,head_x,head_y,head_z\n1,7,0,0,2\n0,3,0,0,2\n");
+  HAMMER::skeleton::CsvSkeletonReader withBodies(interleaved, "interleaved");
+  EXPECT_FALSE(HAMMER::fuzz::promisesTimeOrder(withBodies));
+  std::istringstream single("time,head_x,head_y,head_z\n1,0,0,2\n");
+  HAMMER::skeleton::CsvSkeletonReader oneBody(single, "single");
+  EXPECT_TRUE(HAMMER::fuzz::promisesTimeOrder(oneBody));
+}
+
 // ------------------------------------------------ bad inputs beyond test_readers
 
 // Rows of the bad-input list that tests/test_readers.cpp does not
