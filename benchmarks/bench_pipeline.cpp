@@ -60,6 +60,7 @@
 #include <memory>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <hammer/core.hpp>
@@ -90,8 +91,12 @@ std::vector<std::string> csvFiles(const std::string& directory) {
   if (DIR* dir = opendir(directory.c_str())) {
     while (const dirent* entry = readdir(dir)) {
       const std::string name = entry->d_name;
-      if (name.size() > 4 && name.compare(name.size() - 4, 4, ".csv") == 0)
-        out.push_back(directory + "/" + name);
+      if (name.size() > 4 && name.compare(name.size() - 4, 4, ".csv") == 0) {
+        std::string path = directory;
+        path += '/';
+        path += name;
+        out.push_back(std::move(path));
+      }
     }
     closedir(dir);
   }
@@ -116,7 +121,7 @@ const std::string& modelFile(std::string& why) {
     // A file given by the environment is used as it is; the default one
     // while it is newer than hammer-train.
     const char* env = std::getenv("HAMMER_BENCH_MODELS");
-    const std::string file = env != nullptr ? env : HAMMER_BENCH_DEFAULT_MODELS;
+    std::string file = env != nullptr ? env : HAMMER_BENCH_DEFAULT_MODELS;
     if (env != nullptr ? modified(file) != 0 : modified(file) > modified(HAMMER_TRAIN_PROGRAM)) return file;
     for (const std::string& folder : recordingFolders()) {
       if (csvFiles(folder).empty()) {
@@ -302,6 +307,7 @@ void BM_LearnedPairs(benchmark::State& state, learned::PairLayout layout, learne
   const std::vector<skeleton::Skeleton>& frames = people(1)[0];
   learned::StateBuilder builder(models.velocityFrames, learned::wholeBodyOf(models.features));
   std::vector<State::Ptr> states;
+  states.reserve(frames.size());
   for (const skeleton::Skeleton& f : frames) states.push_back(builder.next(f));
   CoreOptions options;
   options.threads = 1;

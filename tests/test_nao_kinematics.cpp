@@ -298,9 +298,8 @@ TEST(NaoModels, ThePoseFamilyGivesThePairsConfidencesBitForBit) {
       family->confidences(a);
       ASSERT_EQ(a.size(), b.size());
       for (std::size_t m = 0; m < a.size(); ++m)
-        EXPECT_EQ(bits(a[m]), bits(b[m]))
-            << pairs->pairs()[m] << " at step " << t << ": " << a[m] << " vs " << b[m] << ", " << threads
-            << " threads";
+        EXPECT_EQ(bits(a[m]), bits(b[m])) << pairs->pairs()[m] << " at step " << t << ": " << a[m] << " vs "
+                                          << b[m] << ", " << threads << " threads";
     }
     // The confidences moved apart: the comparison is not one of constants.
     EXPECT_NE(a[0], a[1]);

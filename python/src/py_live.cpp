@@ -226,7 +226,7 @@ py::object nextFrame(SkeletonSource& source) {
     more = source.next(frame);
   }
   if (!more) return py::none();
-  return py::cast(std::move(frame));
+  return py::cast(frame);
 }
 
 SourceOptions queueOptions(std::size_t capacity, OverflowPolicy overflow) {
