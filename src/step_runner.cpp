@@ -404,6 +404,44 @@ StepRunner::~StepRunner() {
 
 // ------------------------------------------------------------- families
 
+namespace {
+// Below this many bytes of distance, copying a column forward onto itself
+// would wait on its own stores; beyond it, 16-byte copies run in parallel.
+constexpr std::size_t kReplicateBytes = 128;
+// Patterns longer than this many members are gathered by index throughout.
+constexpr std::size_t kMaxPeriod = 64;
+
+/**
+ * How many members of a column to gather by index before the rest can be
+ * copied from the members before them: sources[m] == sources[m - p] for
+ * every m >= p (p = 1 when every member reads the same aspect, as the
+ * features of one person do), rounded up to a multiple of p of at least
+ * kReplicateBytes; 0 if the column has no such pattern.
+ */
+std::uint32_t gatherPrefix(const std::uint32_t* sources, std::size_t members, std::size_t valueSize) {
+  for (std::size_t period = 1; period <= kMaxPeriod && period < members; ++period) {
+    bool repeats = true;
+    for (std::size_t m = period; m < members && repeats; ++m) repeats = sources[m] == sources[m - period];
+    if (!repeats) continue;
+    std::size_t prefix = period;
+    while (prefix * valueSize < kReplicateBytes) prefix += period;
+    return static_cast<std::uint32_t>(prefix);
+  }
+  return 0;
+}
+
+// out[j] = out[j - distance] for j in [distance, bytes): the column's
+// pattern copied forward, 16 bytes at a time where the distance allows
+// (each copy reads what an earlier one of the same size stored).
+void replicate(unsigned char* out, std::size_t distance, std::size_t bytes) {
+  std::size_t j = distance;
+  if (distance % 16 == 0)
+    for (; j + 16 <= bytes; j += 16) std::memcpy(out + j, out + j - distance, 16);
+  for (; j + 8 <= bytes && distance % 8 == 0; j += 8) std::memcpy(out + j, out + j - distance, 8);
+  for (; j < bytes; ++j) out[j] = out[j - distance];
+}
+}  // namespace
+
 std::unique_ptr<StepRunner::FamilyRun> StepRunner::makeFamilyRun(const TypedPairFamily& family) {
   std::unique_ptr<FamilyRun> run(new FamilyRun);
   const std::size_t size = family.size();
@@ -416,6 +454,7 @@ std::unique_ptr<StepRunner::FamilyRun> StepRunner::makeFamilyRun(const TypedPair
       run->entries.push_back(entry);
       run->sources.push_back(static_cast<std::uint32_t>(sharedSlots_[entry].offset));
     }
+    run->prefix.push_back(gatherPrefix(run->sources.data() + run->sources.size() - size, size, column.size));
   }
   // Every value of every column is an object of its buffer from now on.
   const auto place = [size](const std::vector<FamilyColumn>& columns, std::size_t bytes,
@@ -437,7 +476,11 @@ std::unique_ptr<StepRunner::FamilyRun> StepRunner::makeFamilyRun(const TypedPair
   return run;
 }
 
-// Copies each member's value of every column from @p table into the columns at @p into.
+
+// Copies each member's value of every column from @p table into the columns
+// at @p into. A column whose members repeat a pattern of aspects (the same
+// aspect for all: period 1) is gathered by index only for its first
+// members; the rest is that prefix copied forward.
 void StepRunner::gather(const TypedPairFamily& family, const FamilyRun& run, const TypedTable& table,
                         unsigned char* into, std::size_t begin, std::size_t end) const {
   const unsigned char* from = table.data();
@@ -445,13 +488,17 @@ void StepRunner::gather(const TypedPairFamily& family, const FamilyRun& run, con
     const FamilyColumn& column = family.aspects_[c];
     const std::uint32_t* sources = run.sources.data() + c * run.size;
     unsigned char* out = into + column.offset;
+    const std::size_t prefix = run.prefix[c];
+    // Members [begin, indexed) by index; with a pattern, the others repeat it.
+    const std::size_t indexed = prefix != 0 && end - begin > prefix ? begin + prefix : end;
     if (column.size == sizeof(double)) {
-      for (std::size_t m = begin; m < end; ++m)
+      for (std::size_t m = begin; m < indexed; ++m)
         std::memcpy(out + m * sizeof(double), from + sources[m], sizeof(double));  // one load, one store
     } else {
-      for (std::size_t m = begin; m < end; ++m)
+      for (std::size_t m = begin; m < indexed; ++m)
         std::memcpy(out + m * column.size, from + sources[m], column.size);
     }
+    if (indexed != end) replicate(out + begin * column.size, prefix * column.size, (end - begin) * column.size);
   }
 }
 

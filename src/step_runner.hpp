@@ -188,6 +188,7 @@ class StepRunner {
     std::vector<Chunk> saved;  // the predictions of skipped members, kept across forward()
     std::vector<Chunk> commands;
     std::vector<std::uint32_t> sources;            // per column then member: its value's offset in the tables
+    std::vector<std::uint32_t> prefix;             // per column: members gathered by index (see gather())
     std::vector<std::uint32_t> entries;            // per column then member: its entry of sharedSlots_
     std::vector<char> pending;                     // per member: predicted holds its prediction for this step
     std::vector<char> failed;                      // per member, this step

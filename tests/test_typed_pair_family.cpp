@@ -167,6 +167,50 @@ TEST_P(Families, SameConfidencesAsTypedPairsBitForBit) {
   }
 }
 
+// The Core gathers a column whose members repeat a pattern of aspects (the
+// same aspect for all, or one every few members) by index only for its
+// first members and copies the rest forward; a column without a pattern
+// member by member. Either way, split over the threads' chunks at any
+// member, the family computes what its members as typed pairs compute.
+TEST_P(Families, ColumnsWithAndWithoutAPatternOfAspectsGiveTheTypedPairsConfidences) {
+  const std::size_t members = 700;
+  const std::size_t steps = 12;
+  std::uint64_t seed = 12345;
+  const auto irregular = [&seed]() {
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    return 3 + static_cast<std::size_t>(seed >> 33) % 3;
+  };
+  // Columns 0 and 1: the same aspect for all and period 5; no pattern and period 1, then period 3.
+  std::vector<std::vector<TinyPairSpec>> layouts(2);
+  for (std::size_t k = 0; k < members; ++k) {
+    TinyPairSpec spec = tinySpec(k);
+    spec.aspects = {aspectName(5), aspectName(k % 5)};
+    layouts[0].push_back(spec);
+    spec.aspects = {aspectName(irregular()), aspectName(k < 350 ? 0 : k % 3)};
+    layouts[1].push_back(spec);
+  }
+  for (const std::vector<TinyPairSpec>& specs : layouts) {
+    Core::Ptr family = makeCore();
+    Core::Ptr typed = makeCore();
+    family->registerFamily(boost::make_shared<TinyFamily>(specs));
+    for (const TinyPairSpec& spec : specs) typed->registerPair(boost::make_shared<TypedTiny>(spec));
+    for (std::size_t t = 0; t < steps; ++t) {
+      const State::Ptr state = makeState(t);
+      family->step(state);
+      typed->step(state);
+    }
+    const std::vector<double> reference = tinyReference(specs, steps);
+    std::vector<double> a;
+    std::vector<double> b;
+    family->confidences(a);
+    typed->confidences(b);
+    for (std::size_t k = 0; k < members; ++k) {
+      EXPECT_EQ(a[k], reference[k]) << specs[k].name;
+      EXPECT_EQ(a[k], b[k]) << specs[k].name;
+    }
+  }
+}
+
 // A missing aspect fails the members that read it, a mistyped one likewise,
 // a non-finite value the members whose change it makes non-finite: each
 // alone, with its own error, exactly as the same typed pairs fail.
