@@ -9,9 +9,6 @@ namespace HAMMER {
 namespace detail {
 
 namespace {
-// Below this many aspects a lookup by name compares names directly.
-constexpr std::size_t kLinearLookupLimit = 8;
-
 // Ids a thread takes from the process-wide counter at a time: one shared
 // atomic operation per this many new layouts instead of one per layout, so
 // that threads building dictionaries do not bounce a cache line.
@@ -97,44 +94,34 @@ Dictionary& Dictionary::operator=(Dictionary&& other) noexcept {
 
 Dictionary::~Dictionary() = default;
 
-namespace {
-// Equality of two aspect names, short ones compared inline (a call to
-// memcmp costs more than comparing the dozen bytes of a typical name), from
-// the last character: names of one family ("angle3", "angle7") share a
-// prefix and differ at the end, so a mismatch is usually found at once.
-inline bool sameName(const std::string& a, const std::string& b) {
-  const std::size_t size = a.size();
-  if (size != b.size()) return false;
-  if (size > 16) return a == b;
-  const char* x = a.data();
-  const char* y = b.data();
-  for (std::size_t i = size; i > 0; --i)
-    if (x[i - 1] != y[i - 1]) return false;
-  return true;
-}
-}  // namespace
 
-// A get() by name on a small dictionary (a pair's view, a prediction)
-// compares the name with the few names held: no hash, no shared state.
-// A small dictionary compares the name's signature with the few slots'
-// (one load each), and the name itself only where they match: no hash, no
-// shared state.
-std::uint32_t Dictionary::idOf(const std::string& name) const {
-  if (size() <= kLinearLookupLimit) {
-    const std::uint32_t signature = nameSignature(name);
-    const std::vector<Slot>& slots = storage();
-    if (base_ == nullptr) {
-      for (const Slot& slot : slots)
-        if (slot.signature == signature && sameName(*slot.name, name)) return slot.id;
-    } else {
-      for (std::int32_t pos : visible_) {
-        const Slot& slot = slots[static_cast<std::size_t>(pos)];
-        if (slot.signature == signature && sameName(*slot.name, name)) return slot.id;
-      }
-    }
-    return kNoAspect;
+// A lookup by name on a small dictionary (a pair's view, a prediction)
+// compares the name's signature with the few slots' (one load each), and
+// the name itself only where they match: no hash, no shared state. It
+// starts where the last lookup left off (nextLookup_), which slotNamed()
+// has tried already.
+const Dictionary::Slot* Dictionary::searchName(const std::string& name) const {
+  const std::size_t count = size();
+  if (count > kLinearLookupLimit) {
+    const std::int32_t pos = position(resolveAspect(name, false).first);
+    return pos < 0 ? nullptr : &storage()[static_cast<std::size_t>(pos)];
   }
-  return resolveAspect(name, false).first;
+  const std::uint32_t signature = nameSignature(name);
+  std::size_t k = nextLookup_.load(std::memory_order_relaxed);
+  for (std::size_t tried = 0; tried < count; ++tried, ++k) {
+    if (k >= count) k = 0;
+    const Slot& slot = slotAt(k);
+    if (slot.signature == signature && sameName(*slot.name, name)) {
+      nextLookup_.store(static_cast<std::uint32_t>(k + 1 == count ? 0 : k + 1), std::memory_order_relaxed);
+      return &slot;
+    }
+  }
+  return nullptr;
+}
+
+std::uint32_t Dictionary::idOf(const std::string& name) const {
+  const Slot* slot = slotNamed(name);
+  return slot != nullptr ? slot->id : kNoAspect;
 }
 
 // A put() by name: a recycled dictionary is usually refilled with the names
@@ -262,8 +249,10 @@ Dictionary::Slot& Dictionary::slotFor(std::uint32_t id, const std::string* name)
   if (id < index_.size() && index_[id] >= 0) return slots_[static_cast<std::size_t>(index_[id])];
   if (id >= index_.size()) index_.resize(id + 1, -1);
   index_[id] = static_cast<std::int32_t>(slots_.size());
+  // Appending moves no slot: a view bound to this dictionary when its
+  // binding was complete still finds its aspects where they were, so the
+  // layout stays (erase() and clear() renew it).
   slots_.emplace_back(id, name);
-  layout_ = nextLayoutId();
   return slots_.back();
 }
 

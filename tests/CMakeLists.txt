@@ -28,7 +28,7 @@ function(hammer_add_test name)
 endfunction()
 
 # ------------------------------------------------------------------ core
-hammer_add_test(test_state SOURCES test_state.cpp LIBS hammer LABELS core)
+hammer_add_test(test_state SOURCES test_state.cpp LIBS hammer LABELS core concurrency)
 hammer_add_test(test_aspect_key SOURCES test_aspect_key.cpp LIBS hammer LABELS core)
 hammer_add_test(test_errors SOURCES test_errors.cpp LIBS hammer LABELS core)
 hammer_add_test(test_format SOURCES test_format.cpp LIBS hammer_format LABELS core)

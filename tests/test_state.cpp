@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <future>
 #include <string>
 #include <vector>
 
@@ -207,4 +208,70 @@ TEST(State, LiteralNamesAreResolvedOnceAndChangedBuffersAreNotMistaken) {
   EXPECT_EQ(state->find<double>(name), nullptr);
   EXPECT_THROW(state->get<double>(name), MissingAspectError);
   EXPECT_THROW(state->get<int>("x"), AspectTypeError);
+}
+
+// A lookup by name starts at the slot after the one the last lookup found:
+// whatever the order of the reads (forward, backward, repeated, names that
+// agree in length and last characters, names the dictionary lacks, after
+// an erase or a rebinding), each one finds its own aspect or none.
+TEST(State, LookupsByNameFindTheirAspectInAnyOrder) {
+  const StringVector names{"xabc", "yabc", "angle1", "angle2", "angle10", "q"};
+  State state;
+  for (std::size_t i = 0; i < names.size(); ++i) state.put<double>(names[i], static_cast<double>(i));
+  const auto expectAll = [&](const State& s, const std::vector<std::size_t>& order) {
+    for (std::size_t i : order) {
+      EXPECT_EQ(s.get<double>(names[i]), static_cast<double>(i)) << names[i];
+      EXPECT_EQ(*s.find<double>(names[i]), static_cast<double>(i)) << names[i];
+      EXPECT_TRUE(s.has(names[i])) << names[i];
+    }
+  };
+  expectAll(state, {0, 1, 2, 3, 4, 5, 0, 1, 2, 3, 4, 5});
+  expectAll(state, {5, 4, 3, 2, 1, 0, 5, 5, 3, 3, 1, 0});
+  for (const std::string& absent : {std::string("zabc"), std::string("angle3"), std::string("")}) {
+    EXPECT_FALSE(state.has(absent)) << absent;
+    EXPECT_EQ(state.find<double>(absent), nullptr) << absent;
+    EXPECT_THROW(state.get<double>(absent), MissingAspectError) << absent;
+    expectAll(state, {1, 2});
+  }
+  // An erase moves the later slots down: the position the next lookup
+  // tries now holds another name.
+  state.get<double>(names[2]);
+  EXPECT_TRUE(state.erase(names[0]));
+  EXPECT_FALSE(state.has(names[0]));
+  expectAll(state, {3, 1, 5, 2, 4});
+  // A view is searched in its own order; rebound, it finds the new positions.
+  State other;
+  for (std::size_t i = names.size(); i > 1; --i) other.put<double>(names[i - 1], 10.0 + static_cast<double>(i - 1));
+  State view;
+  const std::vector<std::uint32_t> ids{AspectKey(names[4]).id(), AspectKey(names[1]).id(),
+                                       AspectKey(names[3]).id()};
+  ASSERT_EQ(detail::ViewAccess::bindView(view, state, ids), detail::kNoAspect);
+  expectAll(view, {4, 1, 3, 4, 1, 3, 3, 1});
+  EXPECT_FALSE(view.has(names[2]));
+  ASSERT_EQ(detail::ViewAccess::bindView(view, other, ids), detail::kNoAspect);
+  for (std::size_t i : {4, 1, 3, 1, 4}) EXPECT_EQ(view.get<double>(names[i]), 10.0 + static_cast<double>(i));
+}
+
+// Threads reading one State by name at the same time, each in its own
+// order, move the same lookup hint: each still finds its own aspects.
+TEST(State, ConcurrentLookupsByNameFindTheirAspects) {
+  const StringVector names{"a0", "a1", "a2", "a3", "a4", "a5"};
+  State::Ptr state = State::make();
+  for (std::size_t i = 0; i < names.size(); ++i) state->put<double>(names[i], static_cast<double>(i));
+  std::promise<void> start;
+  std::shared_future<void> go = start.get_future().share();
+  std::vector<std::future<std::size_t>> wrong;
+  for (std::size_t t = 0; t < 4; ++t) {
+    wrong.push_back(std::async(std::launch::async, [&, t] {
+      go.wait();
+      std::size_t mismatches = 0;
+      for (std::size_t round = 0; round < 20000; ++round) {
+        const std::size_t i = (t % 2 == 0 ? round : names.size() * 20000 - round) % names.size();
+        if (state->get<double>(names[i]) != static_cast<double>(i)) ++mismatches;
+      }
+      return mismatches;
+    }));
+  }
+  start.set_value();
+  for (std::future<std::size_t>& result : wrong) EXPECT_EQ(result.get(), 0u);
 }

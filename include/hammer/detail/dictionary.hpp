@@ -5,6 +5,7 @@
  */
 
 #include <boost/any.hpp>
+#include <atomic>
 #include <boost/shared_ptr.hpp>
 #include <cstddef>
 #include <cstdint>
@@ -88,7 +89,7 @@ struct InlineOpsOf {
 class Dictionary {
  public:
   /** True if the dictionary holds @p name. */
-  bool has(const std::string& name) const { return position(idOf(name)) >= 0; }
+  bool has(const std::string& name) const { return slotNamed(name) != nullptr; }
   bool has(const AspectKey& key) const { return position(key.id()) >= 0; }
   bool has(const char* name) const { return position(resolveAspect(name, false).first) >= 0; }
 
@@ -108,7 +109,7 @@ class Dictionary {
    */
   template <class T>
   const T& get(const std::string& name) const {
-    return getAt<T>(position(idOf(name)), name);
+    return valueOf<T>(slotNamed(name), name);
   }
   template <class T>
   const T& get(const AspectKey& key) const {
@@ -123,7 +124,7 @@ class Dictionary {
   /** Pointer to the value of @p name, or nullptr if missing or of another type. Never throws. */
   template <class T>
   const T* find(const std::string& name) const noexcept {
-    return findAt<T>(position(idOf(name)));
+    return findIn<T>(slotNamed(name));
   }
   template <class T>
   const T* find(const AspectKey& key) const noexcept {
@@ -199,6 +200,9 @@ class Dictionary {
   void recycle() noexcept;
   // The view machinery is the Core's: reached through detail::ViewAccess.
   friend struct ViewAccess;
+
+  /** Below this many aspects a lookup by name compares names directly. */
+  static constexpr std::size_t kLinearLookupLimit = 8;
 
   /** Position of @p id in storage(), or -1. */
   std::int32_t position(std::uint32_t id) const { return id < index_.size() ? index_[id] : -1; }
@@ -338,6 +342,44 @@ class Dictionary {
 
   const std::vector<Slot>& storage() const { return base_ != nullptr ? base_->slots_ : slots_; }
   std::uint32_t idOf(const std::string& name) const;
+  /**
+   * The slot of @p name, or nullptr. Inline, the first try: the slot after
+   * the one the last lookup found (nextLookup_, wrapping round); then the
+   * search.
+   */
+  const Slot* slotNamed(const std::string& name) const {
+    const std::size_t count = size();
+    const std::uint32_t k = nextLookup_.load(std::memory_order_relaxed);
+    if (k < count && count <= kLinearLookupLimit) {
+      const Slot& slot = slotAt(k);
+      if (slot.signature == nameSignature(name) && sameName(*slot.name, name)) {
+        // After the last, the first: next step's reads start again there.
+        nextLookup_.store(k + 1 == count ? 0 : k + 1, std::memory_order_relaxed);
+        return &slot;
+      }
+    }
+    return searchName(name);
+  }
+  const Slot* searchName(const std::string& name) const;
+  /**
+   * Equality of two aspect names, short ones compared inline (a call to
+   * memcmp costs more than comparing the dozen bytes of a typical name),
+   * from the last character: names of one family ("angle3", "angle7")
+   * share a prefix and differ at the end.
+   */
+  static bool sameName(const std::string& a, const std::string& b) noexcept {
+    const std::size_t length = a.size();
+    if (length != b.size()) return false;
+    if (length > 16) return a == b;
+    const char* x = a.data();
+    const char* y = b.data();
+    for (std::size_t i = length; i > 0; --i)
+      if (x[i - 1] != y[i - 1]) return false;
+    return true;
+  }
+  const Slot& slotAt(std::size_t k) const {
+    return base_ != nullptr ? base_->slots_[static_cast<std::size_t>(visible_[k])] : slots_[k];
+  }
   std::pair<std::uint32_t, const std::string*> resolveForPut(const std::string& name) const;
   Slot& slotFor(const AspectKey& key) { return slotFor(key.id(), &key.name()); }
   Slot& slotFor(std::uint32_t id, const std::string* name);
@@ -350,11 +392,14 @@ class Dictionary {
 
   template <class T, class Name>
   const T& getAt(std::int32_t pos, const Name& name) const {
-    if (pos < 0) throwMissing(name);
-    const Slot& slot = storage()[static_cast<std::size_t>(pos)];
-    if (slot.type == &typeid(T) && slot.data != nullptr) return *static_cast<const T*>(slot.data);
-    const T* value = slowFind<T>(slot);
-    if (value == nullptr) throwType(slot, typeid(T));
+    return valueOf<T>(pos < 0 ? nullptr : &storage()[static_cast<std::size_t>(pos)], name);
+  }
+  template <class T, class Name>
+  const T& valueOf(const Slot* slot, const Name& name) const {
+    if (slot == nullptr) throwMissing(name);
+    if (slot->type == &typeid(T) && slot->data != nullptr) return *static_cast<const T*>(slot->data);
+    const T* value = slowFind<T>(*slot);
+    if (value == nullptr) throwType(*slot, typeid(T));
     return *value;
   }
   // The type_info of another shared library may sit at another address:
@@ -367,10 +412,13 @@ class Dictionary {
   }
   template <class T>
   const T* findAt(std::int32_t pos) const noexcept {
-    if (pos < 0) return nullptr;
-    const Slot& slot = storage()[static_cast<std::size_t>(pos)];
-    if (slot.type == &typeid(T) && slot.data != nullptr) return static_cast<const T*>(slot.data);
-    return slowFind<T>(slot);
+    return findIn<T>(pos < 0 ? nullptr : &storage()[static_cast<std::size_t>(pos)]);
+  }
+  template <class T>
+  static const T* findIn(const Slot* slot) noexcept {
+    if (slot == nullptr) return nullptr;
+    if (slot->type == &typeid(T) && slot->data != nullptr) return static_cast<const T*>(slot->data);
+    return slowFind<T>(*slot);
   }
 
   const char* kind_;
@@ -387,6 +435,13 @@ class Dictionary {
   // same dictionary with the same positions.
   std::uint64_t layout_ = nextLayoutId();
   std::uint64_t boundLayout_ = 0;  // for a view: layout_ of the owning source when bound
+  // A small dictionary's position (in names() order) that the next lookup
+  // by name tries first: one after the last one found. Models read their
+  // aspects in the same order step after step (the order they subscribed
+  // in, which is a view's order), so the first try usually matches and the
+  // search takes no mispredicted branch. Only a hint, checked against the
+  // name; relaxed, since concurrent readers of one State may each move it.
+  mutable std::atomic<std::uint32_t> nextLookup_{0};
 };
 
 /**
