@@ -405,8 +405,8 @@ StepRunner::~StepRunner() {
 // ------------------------------------------------------------- families
 
 namespace {
-// Below this many bytes of distance, copying a column forward onto itself
-// would wait on its own stores; beyond it, 16-byte copies run in parallel.
+// The pattern a column repeats is copied in blocks of at least this many
+// bytes (fewer, longer copies).
 constexpr std::size_t kReplicateBytes = 128;
 // Patterns longer than this many members are gathered by index throughout.
 constexpr std::size_t kMaxPeriod = 64;
@@ -430,15 +430,15 @@ std::uint32_t gatherPrefix(const std::uint32_t* sources, std::size_t members, st
   return 0;
 }
 
-// out[j] = out[j - distance] for j in [distance, bytes): the column's
-// pattern copied forward, 16 bytes at a time where the distance allows
-// (each copy reads what an earlier one of the same size stored).
-void replicate(unsigned char* out, std::size_t distance, std::size_t bytes) {
-  std::size_t j = distance;
-  if (distance % 16 == 0)
-    for (; j + 16 <= bytes; j += 16) std::memcpy(out + j, out + j - distance, 16);
-  for (; j + 8 <= bytes && distance % 8 == 0; j += 8) std::memcpy(out + j, out + j - distance, 8);
-  for (; j < bytes; ++j) out[j] = out[j - distance];
+// out[j] = out[j % pattern] for j in [pattern, bytes): the column's first
+// members copied over the others, block by block. Every block is read
+// from the first one, whose stores have long completed when the second
+// block starts, rather than from the block just written (a read of a store
+// still in flight, of another size, waits for it).
+void replicate(unsigned char* out, std::size_t pattern, std::size_t bytes) {
+  std::size_t j = pattern;
+  for (; j + pattern <= bytes; j += pattern) std::memcpy(out + j, out, pattern);
+  std::memcpy(out + j, out, bytes - j);
 }
 }  // namespace
 
@@ -758,6 +758,12 @@ void StepRunner::runPooled(const Schedule& schedule, std::size_t levelIndex, con
                          estimate < static_cast<double>(inlineThreshold_.count()) ||
                          (pool_.asleep() && estimate < pool_.wakeLatency());
   double work = 0.0;  // ns spent running the level's pairs, summed over the threads
+  if (inlineRun && (pool_.workers() == 0 || level.units.size() == 1)) {
+    // Inline whatever its cost, so its cost is never consulted: no clock
+    // read (two of them are a visible part of a small step).
+    runUnits(schedule, level.units.data(), level.units.size(), step);
+    return;
+  }
   if (inlineRun) {
     const auto start = std::chrono::steady_clock::now();
     runUnits(schedule, level.units.data(), level.units.size(), step);
