@@ -94,7 +94,6 @@ Dictionary& Dictionary::operator=(Dictionary&& other) noexcept {
 
 Dictionary::~Dictionary() = default;
 
-
 // A lookup by name on a small dictionary (a pair's view, a prediction)
 // compares the name's signature with the few slots' (one load each), and
 // the name itself only where they match: no hash, no shared state. It

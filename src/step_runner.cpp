@@ -476,7 +476,6 @@ std::unique_ptr<StepRunner::FamilyRun> StepRunner::makeFamilyRun(const TypedPair
   return run;
 }
 
-
 // Copies each member's value of every column from @p table into the columns
 // at @p into. A column whose members repeat a pattern of aspects (the same
 // aspect for all: period 1) is gathered by index only for its first
@@ -498,7 +497,8 @@ void StepRunner::gather(const TypedPairFamily& family, const FamilyRun& run, con
       for (std::size_t m = begin; m < indexed; ++m)
         std::memcpy(out + m * column.size, from + sources[m], column.size);
     }
-    if (indexed != end) replicate(out + begin * column.size, prefix * column.size, (end - begin) * column.size);
+    if (indexed != end)
+      replicate(out + begin * column.size, prefix * column.size, (end - begin) * column.size);
   }
 }
 

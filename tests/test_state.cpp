@@ -241,7 +241,8 @@ TEST(State, LookupsByNameFindTheirAspectInAnyOrder) {
   expectAll(state, {3, 1, 5, 2, 4});
   // A view is searched in its own order; rebound, it finds the new positions.
   State other;
-  for (std::size_t i = names.size(); i > 1; --i) other.put<double>(names[i - 1], 10.0 + static_cast<double>(i - 1));
+  for (std::size_t i = names.size(); i > 1; --i)
+    other.put<double>(names[i - 1], 10.0 + static_cast<double>(i - 1));
   State view;
   const std::vector<std::uint32_t> ids{AspectKey(names[4]).id(), AspectKey(names[1]).id(),
                                        AspectKey(names[3]).id()};

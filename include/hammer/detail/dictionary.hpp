@@ -4,8 +4,8 @@
  * The storage shared by State and Signals (internal; use <hammer/state.hpp>).
  */
 
-#include <boost/any.hpp>
 #include <atomic>
+#include <boost/any.hpp>
 #include <boost/shared_ptr.hpp>
 #include <cstddef>
 #include <cstdint>
