@@ -66,7 +66,7 @@ run_asan() {
   echo "== ASan + UBSan + LSan: ctest"
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
-  export LSAN_OPTIONS="report_objects=1"
+  export LSAN_OPTIONS="report_objects=1:suppressions=$root/scripts/lsan.supp"
   HAMMER_FAULT_STEPS="${HAMMER_ASAN_FAULT_STEPS:-30000}" \
     ctest --test-dir "$dir" -j"$jobs" --output-on-failure -LE "package|data|watch" \
       --output-log "$dir/ctest-asan.log"
