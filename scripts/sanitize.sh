@@ -78,8 +78,10 @@ run_tsan() {
   echo "== TSan: build the concurrency tests in $dir"
   configure "$dir" "thread"
   # Test names are target names (hammer_add_test); build only those labelled.
+  # Fixture setups they require (the decimal-comma locale: a command, not a
+  # target) are left out of the list here; ctest runs them below.
   local tests
-  tests=$(ctest --test-dir "$dir" -N -L concurrency | sed -n 's/^ *Test *#[0-9]*: *//p')
+  tests=$(ctest --test-dir "$dir" -N -L concurrency -FS '.*' | sed -n 's/^ *Test *#[0-9]*: *//p')
   if [ -z "$tests" ]; then
     echo "no test labelled 'concurrency'" >&2
     exit 1
