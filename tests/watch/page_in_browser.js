@@ -29,10 +29,20 @@ const TIMEOUT_MS = 60000;
 
 const lines = fs.readFileSync(recording, "utf8").split("\n").filter((l) => l && !l.startsWith("#"));
 const xColumns = lines[0].split(",").map((n, i) => (n.endsWith("_x") ? i : -1)).filter((i) => i >= 0);
+// The recording is played twice, the second time carried on in time (its
+// times shifted by the recording's length and one frame), so that the
+// stream is still running when the test teaches from the page, however
+// long the page took to show what came before.
+const timeColumn = lines[0].split(",").indexOf("time");
+const times = lines.slice(1).map((l) => Number(l.split(",")[timeColumn]));
+const length = times[times.length - 1] - times[0] + (times[1] - times[0]);
 let stream = "body," + lines[0] + "\n";
-for (const line of lines.slice(1)) {
-  const shifted = line.split(",").map((c, i) => (xColumns.includes(i) && c !== "" ? (Number(c) - 1).toFixed(6) : c));
-  stream += "0," + line + "\n1," + shifted.join(",") + "\n";
+for (const pass of [0, 1]) {
+  for (const line of lines.slice(1)) {
+    const cells = line.split(",").map((c, i) => (i === timeColumn ? (Number(c) + pass * length).toFixed(6) : c));
+    const shifted = cells.map((c, i) => (xColumns.includes(i) && c !== "" ? (Number(c) - 1).toFixed(6) : c));
+    stream += "0," + cells.join(",") + "\n1," + shifted.join(",") + "\n";
+  }
 }
 
 const children = [];
@@ -168,6 +178,10 @@ async function main() {
   await page.evaluate(body0 + ".teach-start').click()");
   const reply = await until(page, body0 + ".teach-reply').textContent", "the teach reply");
   assert.equal(await page.evaluate(body0 + ".teach-done').hidden"), false, "Done offered after: " + reply);
+  // A demonstration needs frames: Done once the page has shown 6 more
+  // (3 of body 0; the page shows what the server has already handled).
+  const framesAtTeach = await page.evaluate("Number(document.body.dataset.frames)");
+  await until(page, "Number(document.body.dataset.frames) >= " + (framesAtTeach + 6), "frames after teach");
   await page.evaluate(body0 + ".teach-done').click()");
   const doneReply = await until(page, "(() => { const r = " + body0 + ".teach-reply').textContent;" +
     " return r !== " + JSON.stringify(reply) + " ? r : null; })()", "the reply to done");
