@@ -132,6 +132,30 @@ struct ErrorLog {
 
 class Families : public ThreadsTest {
  protected:
+  // Runs @p specs as one family and as typed pairs over @p steps States:
+  // both must end with tinyReference()'s confidences, bit for bit.
+  void expectFamilyEqualsTypedPairs(const std::vector<TinyPairSpec>& specs, std::size_t steps) const {
+    Core::Ptr family = makeCore();
+    Core::Ptr typed = makeCore();
+    family->registerFamily(boost::make_shared<TinyFamily>(specs));
+    for (const TinyPairSpec& spec : specs) typed->registerPair(boost::make_shared<TypedTiny>(spec));
+    EXPECT_EQ(family->pairCount(), specs.size());
+    EXPECT_EQ(family->pairs(), typed->pairs());
+    for (std::size_t t = 0; t < steps; ++t) {
+      const State::Ptr state = makeState(t);
+      family->step(state);
+      typed->step(state);
+    }
+    const std::vector<double> reference = tinyReference(specs, steps);
+    std::vector<double> a;
+    std::vector<double> b;
+    family->confidences(a);
+    typed->confidences(b);
+    for (std::size_t k = 0; k < specs.size(); ++k) {
+      EXPECT_EQ(a[k], reference[k]) << specs[k].name;
+      EXPECT_EQ(a[k], b[k]) << specs[k].name;
+    }
+  }
   Core::Ptr makeCore(bool publish = false) const {
     CoreOptions options = poolOptions();  // every level on the pool: the family is split
     options.publishOutputs = publish;
@@ -141,31 +165,7 @@ class Families : public ThreadsTest {
 
 HAMMER_INSTANTIATE_THREADS(Families);
 
-TEST_P(Families, SameConfidencesAsTypedPairsBitForBit) {
-  const std::size_t members = 300;
-  const std::size_t steps = 30;
-  const std::vector<TinyPairSpec> specs = specsOf(members);
-  Core::Ptr family = makeCore();
-  Core::Ptr typed = makeCore();
-  family->registerFamily(boost::make_shared<TinyFamily>(specs));
-  for (const TinyPairSpec& spec : specs) typed->registerPair(boost::make_shared<TypedTiny>(spec));
-  EXPECT_EQ(family->pairCount(), members);
-  EXPECT_EQ(family->pairs(), typed->pairs());
-  for (std::size_t t = 0; t < steps; ++t) {
-    const State::Ptr state = makeState(t);
-    family->step(state);
-    typed->step(state);
-  }
-  const std::vector<double> reference = tinyReference(specs, steps);
-  std::vector<double> a;
-  std::vector<double> b;
-  family->confidences(a);
-  typed->confidences(b);
-  for (std::size_t k = 0; k < members; ++k) {
-    EXPECT_EQ(a[k], reference[k]) << specs[k].name;
-    EXPECT_EQ(a[k], b[k]) << specs[k].name;
-  }
-}
+TEST_P(Families, SameConfidencesAsTypedPairsBitForBit) { expectFamilyEqualsTypedPairs(specsOf(300), 30); }
 
 // The Core gathers a column whose members repeat a pattern of aspects (the
 // same aspect for all, or one every few members) by index only for its
@@ -189,26 +189,7 @@ TEST_P(Families, ColumnsWithAndWithoutAPatternOfAspectsGiveTheTypedPairsConfiden
     spec.aspects = {aspectName(irregular()), aspectName(k < 350 ? 0 : k % 3)};
     layouts[1].push_back(spec);
   }
-  for (const std::vector<TinyPairSpec>& specs : layouts) {
-    Core::Ptr family = makeCore();
-    Core::Ptr typed = makeCore();
-    family->registerFamily(boost::make_shared<TinyFamily>(specs));
-    for (const TinyPairSpec& spec : specs) typed->registerPair(boost::make_shared<TypedTiny>(spec));
-    for (std::size_t t = 0; t < steps; ++t) {
-      const State::Ptr state = makeState(t);
-      family->step(state);
-      typed->step(state);
-    }
-    const std::vector<double> reference = tinyReference(specs, steps);
-    std::vector<double> a;
-    std::vector<double> b;
-    family->confidences(a);
-    typed->confidences(b);
-    for (std::size_t k = 0; k < members; ++k) {
-      EXPECT_EQ(a[k], reference[k]) << specs[k].name;
-      EXPECT_EQ(a[k], b[k]) << specs[k].name;
-    }
-  }
+  for (const std::vector<TinyPairSpec>& specs : layouts) expectFamilyEqualsTypedPairs(specs, steps);
 }
 
 // A missing aspect fails the members that read it, a mistyped one likewise,
