@@ -117,17 +117,29 @@ LiveRun runLive(const std::string& recording, const std::string& models, const s
   return r;
 }
 
+// @p recording read with @p models' features, and the models' pairs run over it.
+struct OfflineRun {
+  learned::Demonstration demo;
+  train::LearnedTrace trace;
+};
+OfflineRun offlineRun(const std::string& recording, const learned::ModelSet& models) {
+  learned::TrainOptions options;
+  options.features = models.features;
+  options.velocityFrames = models.velocityFrames;
+  learned::CsvLabels labels;
+  OfflineRun run{learned::loadDemonstration(recording, options, labels), {}};
+  run.trace = train::runLearned(run.demo, models);
+  return run;
+}
+
 // What hammer-eval --models decides on @p recording (tools/eval/report.cpp):
 // in the probabilistic mode with a file that has a detector, its "learned +
 // detector" events.
 std::vector<Detection> evalRun(const std::string& recording, const learned::ModelSet& models,
                                train::LearnedMode mode) {
-  learned::TrainOptions options;
-  options.features = models.features;
-  options.velocityFrames = models.velocityFrames;
-  learned::CsvLabels labels;
-  const learned::Demonstration demo = learned::loadDemonstration(recording, options, labels);
-  const train::LearnedTrace trace = train::runLearned(demo, models);
+  const OfflineRun run = offlineRun(recording, models);
+  const learned::Demonstration& demo = run.demo;
+  const train::LearnedTrace& trace = run.trace;
   std::vector<train::Event> events =
       train::learnedEvents(trace, models, mode, train::decisionOf(models, mode));
   if (mode == train::LearnedMode::Probabilistic && !models.detector.empty())
@@ -149,12 +161,7 @@ std::vector<Detection> evalRun(const std::string& recording, const learned::Mode
 // (train::anticipation): the AnticipationTrigger at its default level on
 // the probabilistic posterior of the file's decision parameters.
 std::vector<Detection> offlineAnticipations(const std::string& recording, const learned::ModelSet& models) {
-  learned::TrainOptions options;
-  options.features = models.features;
-  options.velocityFrames = models.velocityFrames;
-  learned::CsvLabels labels;
-  const learned::Demonstration demo = learned::loadDemonstration(recording, options, labels);
-  const train::LearnedTrace trace = train::runLearned(demo, models);
+  const train::LearnedTrace trace = offlineRun(recording, models).trace;
   std::vector<std::vector<double>> scores;
   train::learnedScores(trace, train::LearnedMode::Probabilistic,
                        train::decisionOf(models, train::LearnedMode::Probabilistic), scores);
