@@ -1,7 +1,6 @@
 #include <hammer/live/events.hpp>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <ostream>
@@ -44,11 +43,7 @@ const char* toString(RetireReason reason) {
 
 std::string secondsText(double seconds) {
   if (std::fabs(seconds) < 1e9) return format::fixed(seconds, 2);
-  // Six significant digits, written as the C locale writes them whatever the host's locale.
-  char buffer[32];
-  const std::to_chars_result r =
-      std::to_chars(buffer, buffer + sizeof buffer, seconds, std::chars_format::general, 6);
-  return std::string(buffer, r.ptr);
+  return format::general(seconds, 6);
 }
 
 // ---------------------------------------------------------------- EventSink
